@@ -1,7 +1,8 @@
 """The incremental owner-field / link update (only rows where a moved sphere's chord changed,
 lowest sphere index wins on overlaps) must give exactly the geometry of a fresh full flagging:
 same solid nodes, same links, same owner of every solid node (seen through the forces of one
-step from the same equilibrium state, which are computed link by link from the owners)."""
+step from the same equilibrium state, which are computed link by link from the owners;
+forces of that step alone: average_forces off)."""
 import numpy as np
 
 import lbmcore
@@ -9,7 +10,7 @@ from lbm_helpers import DT, DX, params
 
 
 def _fresh(shape, faces, pos, r, vel, om):
-    g = lbmcore.Fluid(params(shape, 1.0, faces=faces, interpolated_bb=True))
+    g = lbmcore.Fluid(params(shape, 1.0, faces=faces, interpolated_bb=True, average_forces=False))
     g.set_spheres(pos, r, vel=vel, omega=om)
     return g
 
@@ -30,7 +31,7 @@ def test_incremental_flagging_matches_full_flagging():
     step_v[0] = [-0.6, -0.45, 0.0]  # crosses the periodic faces
     vel = rng.normal(0, 0.01, (ns, 3)) * DX / DT
     om = rng.normal(0, 0.01, (ns, 3)) / DT
-    f = lbmcore.Fluid(params(shape, 1.0, faces=faces, interpolated_bb=True))
+    f = lbmcore.Fluid(params(shape, 1.0, faces=faces, interpolated_bb=True, average_forces=False))
     f.set_spheres(pos * DX, r * DX, vel=vel, omega=om)
     f.step(1)
     for it in range(24):

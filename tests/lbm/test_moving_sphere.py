@@ -79,3 +79,29 @@ def test_settling_sphere_terminal_velocity():
     assert f.max_mach_seen() < 0.1
     # SPEC: within 3 %
     assert abs(U_rel / expected - 1) < 0.03, (U_rel, expected)
+
+
+def test_average_forces_is_the_two_step_mean():
+    """forces()/torques() with average_forces (the default) are the mean of the instantaneous
+    momentum exchange of the last two steps, which two runs from the same state show exactly."""
+    rng = np.random.default_rng(3)
+    pos = np.array([[6.0, 7.0, 8.0], [13.5, 8.0, 8.5]]) * DX
+    r = np.array([3.3, 2.7]) * DX
+    vel = rng.normal(0, 0.01, (2, 3)) * DX / DT
+    om = rng.normal(0, 0.01, (2, 3)) / DT
+    runs = {}
+    for avg in (False, True):
+        f = lbmcore.Fluid(params((20, 16, 16), 0.8, interpolated_bb=True, average_forces=avg,
+                                 body_accel=[0.3, 0.0, -0.2]))
+        F, T = [], []
+        for n in range(6):
+            f.set_spheres(pos + n * vel * DT, r, vel=vel, omega=om)
+            f.step(1)
+            F.append(f.forces().copy())
+            T.append(f.torques().copy())
+        runs[avg] = (np.array(F), np.array(T))
+    (F0, T0), (F1, T1) = runs[False], runs[True]
+    np.testing.assert_array_equal(F1[0], F0[0])  # first step: nothing to average with
+    np.testing.assert_allclose(F1[1:], 0.5 * (F0[1:] + F0[:-1]), rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(T1[1:], 0.5 * (T0[1:] + T0[:-1]), rtol=1e-12, atol=1e-21)
+    assert np.abs(F0[1:] - F0[:-1]).max() > 1e-3 * np.abs(F0).max()  # the test is not trivial

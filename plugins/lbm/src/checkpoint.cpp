@@ -78,7 +78,8 @@ Sphere get_sphere(Rd& R) {
 std::vector<std::pair<std::string, double>> param_block(const FluidParams& p) {
   std::vector<std::pair<std::string, double>> v = {
       {"dx", p.dx},   {"dt", p.dt}, {"rho", p.rho}, {"eta", p.eta}, {"collision", double(int(p.collision))},
-      {"magic", p.magic}, {"interpolated_bb", p.interpolated_bb ? 1.0 : 0.0}};
+      {"magic", p.magic}, {"interpolated_bb", p.interpolated_bb ? 1.0 : 0.0},
+      {"average_forces", p.average_forces ? 1.0 : 0.0}};
   for (int f = 0; f < 6; ++f) {
     const std::string n = std::string("face ") + face_name(f);
     v.push_back({n + " type", double(int(p.faces[f].type))});
@@ -106,6 +107,11 @@ void Fluid::save(const std::string& path) const {
   S.put(std::uint64_t(force_lat_.size()));
   for (double v : force_lat_) S.put(v);
   for (double v : torque_lat_) S.put(v);
+  for (double v : force_si_) S.put(v);   // published (possibly two-step mean) values
+  for (double v : torque_si_) S.put(v);
+  S.put(std::uint64_t(force_prev_lat_.size()));
+  for (double v : force_prev_lat_) S.put(v);
+  for (double v : torque_prev_lat_) S.put(v);
   const std::uint64_t small = S.b.size();
   std::vector<Piece> pieces = {{&small, sizeof small},
                                {S.b.data(), S.b.size()},
@@ -226,6 +232,12 @@ void Fluid::load(const std::string& path) {
   std::vector<double> F(S.get<std::uint64_t>()), T(F.size());
   for (auto& v : F) v = S.get<double>();
   for (auto& v : T) v = S.get<double>();
+  std::vector<double> Fs(F.size()), Ts(F.size());
+  for (auto& v : Fs) v = S.get<double>();
+  for (auto& v : Ts) v = S.get<double>();
+  std::vector<double> Fp(S.get<std::uint64_t>()), Tp(Fp.size());
+  for (auto& v : Fp) v = S.get<double>();
+  for (auto& v : Tp) v = S.get<double>();
   // ---- commit (nothing above modified the fluid)
   step_ = step;
   max_mach_ = mm;
@@ -251,12 +263,10 @@ void Fluid::load(const std::string& path) {
   }
   force_lat_ = std::move(F);
   torque_lat_ = std::move(T);
-  force_si_.resize(force_lat_.size());
-  torque_si_.resize(torque_lat_.size());
-  for (std::size_t i = 0; i < force_lat_.size(); ++i) {
-    force_si_[i] = units_.force_to_si(force_lat_[i]);
-    torque_si_[i] = units_.torque_to_si(torque_lat_[i]);
-  }
+  force_si_ = std::move(Fs);
+  torque_si_ = std::move(Ts);
+  force_prev_lat_ = std::move(Fp);
+  torque_prev_lat_ = std::move(Tp);
   set_body_accel(acc[0], acc[1], acc[2]);
   build_link_masks(L_, link_mask_);
   geometry_dirty_ = dirty;

@@ -235,7 +235,7 @@ std::string Fluid::startup_log() const {
   }
   o << "\nlbm: body acceleration = (" << p_.body_accel[0] << ", " << p_.body_accel[1] << ", " << p_.body_accel[2]
     << ") m/s^2; sphere links: " << (p_.interpolated_bb ? "linear interpolated bounce-back (BFL)" : "half-way bounce-back")
-    << ", refill: equilibrium\n";
+    << ", refill: equilibrium, particle forces: " << (p_.average_forces ? "mean of the last two steps" : "last step") << "\n";
   if (!spheres_.empty()) {
     double dmin = 1e300, dmax = 0;
     for (const Sphere& s : spheres_) {
@@ -370,13 +370,7 @@ void Fluid::step(int nsteps) {
     }
     L_.swap();
     ++step_;
-    const std::size_t n = spheres_.size();
-    force_si_.resize(3 * n);
-    torque_si_.resize(3 * n);
-    for (std::size_t i = 0; i < 3 * n; ++i) {
-      force_si_[i] = units_.force_to_si(force_lat_[i]);
-      torque_si_[i] = units_.torque_to_si(torque_lat_[i]);
-    }
+    publish_forces();
     double t5 = omp_get_wtime();
     timings_.faces += (t1 - t0) + (t3 - t2);
     timings_.sphere_bc += (t2 - t1) + bc_in_kernel;
@@ -384,6 +378,21 @@ void Fluid::step(int nsteps) {
     timings_.guard += t5 - t4;
     timings_.steps += 1;
   }
+}
+
+void Fluid::publish_forces() {
+  const std::size_t n3 = force_lat_.size();
+  const bool avg = p_.average_forces && force_prev_lat_.size() == n3 && torque_prev_lat_.size() == n3;
+  force_si_.resize(n3);
+  torque_si_.resize(n3);
+  for (std::size_t i = 0; i < n3; ++i) {
+    const double F = avg ? 0.5 * (force_lat_[i] + force_prev_lat_[i]) : force_lat_[i];
+    const double T = avg ? 0.5 * (torque_lat_[i] + torque_prev_lat_[i]) : torque_lat_[i];
+    force_si_[i] = units_.force_to_si(F);
+    torque_si_[i] = units_.torque_to_si(T);
+  }
+  force_prev_lat_ = force_lat_;
+  torque_prev_lat_ = torque_lat_;
 }
 
 void Fluid::locate_and_throw(long step_number) const {

@@ -13,6 +13,6 @@
 namespace lbm {
 namespace checkpoint {
 constexpr char kMagic[8] = {'L', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: published forces and previous-step sums
 }  // namespace checkpoint
 }  // namespace lbm

@@ -60,8 +60,8 @@ class Fluid {
   void step(int nsteps = 1);  // throws InstabilityError (Mach > mach_abort, non-finite) -> state unchanged
   long time_step_count() const { return step_; }
   double time() const { return units_.time_to_si(double(step_)); }
-  // Hydrodynamic force [N] / torque about the centre [N m] on each sphere from the last step,
-  // flattened (3 per sphere).
+  // Hydrodynamic force [N] / torque about the centre [N m] on each sphere, flattened (3 per
+  // sphere): mean of the last two steps (params.average_forces, default) or the last step.
   const std::vector<double>& forces() const { return force_si_; }
   const std::vector<double>& torques() const { return torque_si_; }
   double max_mach() const { return max_mach_; }  // max |u|/c_s over fluid nodes, last step
@@ -118,6 +118,8 @@ class Fluid {
   FlagScratch flag_work_;
   std::vector<double> link_work_;          // per-thread force/torque sums of the sphere links
   std::vector<double> force_lat_, torque_lat_, force_si_, torque_si_;
+  std::vector<double> force_prev_lat_, torque_prev_lat_;  // last step's (for average_forces)
+  void publish_forces();  // force_si_/torque_si_ from the lattice sums (+ previous step)
 
   long step_ = 0;
   double max_mach_ = 0, max_mach_seen_ = 0;

@@ -42,6 +42,13 @@ struct FluidParams {
   // the force density is rho_local * body_accel.
   std::array<double, 3> body_accel{{0.0, 0.0, 0.0}};
   bool interpolated_bb = false;  // linear interpolated bounce-back (BFL 2001) on sphere links
+  // forces()/torques() are the mean of the momentum exchange of the last two time steps
+  // (Ladd 1994). The D3Q19 staggered momentum invariant sum_x (-1)^(x_a + t) j_a oscillates
+  // with period 2 and is not damped by collision or bounce-back; in fluid nodes nearly closed
+  // in by grains in near contact it holds undamped alternating momentum whose force, fed back
+  // through the grain velocity, pumps it (measured: Mach 0.3 within 0.05 s in a smoke bed at
+  // rest). The two-step mean cancels the alternating part. false: last step only.
+  bool average_forces = true;
   Refill refill = Refill::Equilibrium;
   double u_max_expected = 0.0;  // [m/s], only for the startup log (expected max Mach)
   double mach_warn = 0.1;       // warn when max |u|/c_s over fluid nodes exceeds this
