@@ -23,6 +23,9 @@ on grain 2; branch vector l from 1 to 2, periodic-corrected. Bed frame: the flat
 z = 0 and is the fluid's no-slip bottom; the fluid top (constant excess pressure 0) is at
 z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
 Buoyancy: the fluid has no body force; the engine adds -rho_f V g to every grain.
+Before t = 0 the bed is relaxed dry and untilted under the run's contact law and the
+buoyant weight (demscene.relax: the preparation used softer contacts), then all
+velocities are zeroed and the clock reset.
 """
 import argparse
 import json
@@ -53,77 +56,18 @@ ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=
 ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint in --out")
 args = ap.parse_args(sys.argv[1:])
 
-import yaml  # noqa: E402
+import runparams  # noqa: E402
 
-prof_file = HERE / "run_profiles" / f"{args.profile}.yaml"
-if not prof_file.exists():
-    known = sorted(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
-    die(f"--profile = '{args.profile}' is not one of {known}")
-P = yaml.safe_load(prof_file.read_text())
-for kv in args.set:
-    if "=" not in kv:
-        die(f"--set '{kv}' must be KEY=VALUE")
-    k, v = kv.split("=", 1)
-    if k not in P:
-        die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
-    new = yaml.safe_load(v)
-    if isinstance(P[k], bool):
-        new = str(new).lower() in ("1", "true", "yes", "on")
-    elif isinstance(P[k], (int, float)):
-        try:
-            new = float(new)
-        except (TypeError, ValueError):
-            die(f"--set {k}={v}: {k} must be a number")
-        if isinstance(P[k], int) and new.is_integer():
-            new = int(new)
-    P[k] = new
-
-RANGES = {  # parameter: (low, high, inclusive low) -- physical ranges, SI
-    "d_over_dx": (1, 100, False), "lattice_velocity": (0, math.inf, False), "H_f_extra_d": (0, 1000, False),
-    "rho_f": (0, math.inf, False), "eta": (0, math.inf, False), "rho_s": (0, math.inf, False),
-    "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False), "gamma_n": (0, math.inf, True),
-    "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
-    "sample_grains": (0, math.inf, False), "sample_fluid": (0, math.inf, False),
-    "sample_contacts": (0, math.inf, False), "checkpoint_wall_s": (0, math.inf, False),
-    "progress_wall_s": (0, math.inf, False), "threads": (1, 1024, True)}
-for k, (lo, hi, incl) in RANGES.items():
-    v = P[k]
-    if not (isinstance(v, (int, float)) and (v >= lo if incl else v > lo) and v <= hi):
-        die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
-if P["collision"] not in ("TRT", "BGK"):
-    die(f"collision = {P['collision']} must be TRT or BGK")
+P = runparams.load(args.profile, args.set, die)
 if not 0 <= args.theta < 45:
     die(f"--theta = {args.theta} must be in [0, 45) degrees")
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import bedio  # noqa: E402
+import demscene  # noqa: E402
 
-if not (Path(args.bed).exists() or Path(str(Path(args.bed).with_suffix("")) + ".json").exists()):
-    die(f"--bed: no such bed file '{args.bed}' (prepare it with cases/yade/prepare.py)")
-try:
-    bed, meta = bedio.read_bed(args.bed)
-except (ValueError, FileNotFoundError, KeyError) as e:
-    die(f"--bed '{args.bed}': {e}")
-if not 0 < meta["nu_0"] <= 0.7405:
-    die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
-
-# grains overlapping the base by more than a radius: centre below the floor, or a mobile
-# centre inside a fixed grain (periodic in x, y)
-mob, fix = bed[~bed.fixed], bed[bed.fixed]
-if (mob.z < 0).any():
-    i = mob.index[np.argmin(mob.z.to_numpy())]
-    die(f"grain {int(bed.id[i])} overlaps the base by more than its radius (centre z = {bed.z[i]:.3g} m < 0)")
-if len(fix) and len(mob):
-    d = mob[["x", "y", "z"]].to_numpy()[:, None, :] - fix[["x", "y", "z"]].to_numpy()[None, :, :]
-    for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
-        d[..., a] -= L * np.round(d[..., a] / L)
-    dist = np.linalg.norm(d, axis=2)
-    bad = np.argwhere(dist < fix.r.to_numpy()[None, :])
-    if len(bad):
-        m_, f_ = bad[0]
-        die(f"grain {int(mob.id.iloc[m_])} overlaps base grain {int(fix.id.iloc[f_])} by more than a radius "
-            f"(centre distance {dist[m_, f_]:.3g} m < {fix.r.iloc[f_]:.3g} m)")
+bed, meta = demscene.load_bed(args.bed, die)
 
 d_mean = meta["d_mean"]
 dx = d_mean / P["d_over_dx"]
@@ -160,29 +104,21 @@ if resume:
     fluid = [e for e in O.engines if isinstance(e, LBMFluidEngine)][0]
     fluid.loadFluid(str(ckpt / state["fluid"]))
 else:
-    O.reset()
-    O.periodic = True
-    O.cell.setBox(meta["L_x"], meta["L_y"], z_top + 20 * d_mean)   # z: no periodic contact
-    # ViscElMat combines per-material kn, cn, ks, cs in series: twice the per-contact values
-    mat = O.materials.append(ViscElMat(
-        density=P["rho_s"], kn=2 * P["kn"], cn=2 * P["gamma_n"], ks=2 * P["kt_over_kn"] * P["kn"],
-        cs=2 * P["gamma_t"], frictionAngle=math.atan(P["mu_s"]), label="grains"))
-    for row in bed.itertuples():
-        O.bodies.append(utils.sphere((row.x, row.y, row.z), row.r, material=mat, fixed=bool(row.fixed)))
+    demscene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
+    # at rest under the run's contact law and buoyant weight before t = 0 (demscene.relax)
+    relax_steps, relax_ub = demscene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P)
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                            interpolated=bool(P["interpolated"]), top="pressure", buoyancy=True)
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),
-        InsertionSortCollider([Bo1_Sphere_Aabb()], label="collider"),
-        InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
-                        [Law2_ScGeom_ViscElPhys_Basic()]),
+        *demscene.contact_engines(),
         fluid,
         NewtonIntegrator(damping=0.0, gravity=gvec, label="newton"),
     ]
     O.dt = P["dt_dem"]
-    state = {"parts": 0, "wall": 0.0}
+    state = {"parts": 0, "wall": 0.0, "relax": {"steps": relax_steps, "unbalanced": relax_ub}}
 try:
     fluid.build() if not resume else None   # all lattice checks (tau, whole dx, ...) before any output
 except Exception as e:  # noqa: BLE001
@@ -368,7 +304,9 @@ run = {
     "gamma_t": P["gamma_t"], "parameters": P, "t_end": O.time,
     "derived": {"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
                 "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
-                "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach},
+                "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
+                "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
+                                   "(cases/yade/demscene.py relax); then all velocities zeroed and t = 0"}},
     "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
     "wall_time_s": wall_before + wall_run,
     "wall_split_s": {"total": wall_run, "fluid": fluid.timeFluid, "coupling": fluid.timeCoupling,

@@ -74,6 +74,7 @@ void LBMFluidEngine::buildFluid()
 	p.eta   = double(eta);
 	p.magic = double(magic);
 	p.interpolated_bb = interpolated;
+	p.average_forces = averageForces;
 	p.mach_warn       = double(machWarn);
 	p.mach_abort      = double(machAbort);
 	if (collision == "TRT") p.collision = lbm::Collision::TRT;

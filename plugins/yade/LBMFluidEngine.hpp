@@ -81,6 +81,7 @@ private:
 		((std::string, collision, "TRT", , "Collision operator: ``TRT`` or ``BGK``."))
 		((Real, magic, 3.0 / 16.0, , "TRT magic parameter Lambda [-] (3/16: wall position independent of viscosity)."))
 		((bool, interpolated, false, , "Linear interpolated bounce-back (Bouzidi-Firdaouss-Lallemand 2001) on the sphere links."))
+		((bool, averageForces, true, , "Hydrodynamic force and torque on each sphere [N, N m] = mean of the momentum exchanged in the last two fluid steps (Ladd 1994), instead of the last step's alone. Nearly closed pores carry a trapped period-2 lattice mode that collision and bounce-back conserve; its alternating force, fed back through the grain velocities, pumped a loose bed past Mach 0.3 (measured: smoke bed at 26 deg, abort at t = 0.051 s without averaging, max Mach 0.047 to t = 0.083 s with it)."))
 		((bool, buoyancy, true, , "Add the Archimedes force -rho V g to every dynamic sphere (see the class documentation)."))
 		((bool, averageVelocity, true, , "Give the fluid the sphere velocities (linear and angular) averaged over the DEM steps since the last fluid step, instead of the instantaneous ones. Contact oscillations are faster than dt_LBM; their instantaneous velocities, sampled once per fluid step, act on the fluid as random kicks that pump acoustic noise into it (measured: random sphere velocities of 0.01 m/s each fluid step drive a smoke bed past Mach 0.3 in 76 steps)."))
 		((Real, machWarn, 0.1, , "Warn when the maximum lattice Mach number |u|/c_s exceeds this [-]."))

@@ -106,8 +106,10 @@ inline void apply_row(const SphereLinkRows::Ctx& c, int j, int k, double* __rest
         fin = qf >= 0.5 ? hi : flo;
       }
       f[qb * N + x + oq] = fin;  // slot pulled by x along qbar
-      // momentum exchange (momentum_exchange.hpp), force on the sphere
-      const double sm = fq + fin, df = fq - fin;
+      // momentum exchange (momentum_exchange.hpp), force on the sphere, less the reference
+      // pressure's share 2 w_q rho0 c_q (rho0 = 1): exactly zero summed over a sphere wetted
+      // all round, it removes the push of p0 on surface hidden by a contact (see there)
+      const double sm = fq + fin - 2.0 * w[q], df = fq - fin;
       const double fx = c3[0] * sm - uw[0] * df, fy = c3[1] * sm - uw[1] * df, fz = c3[2] * sm - uw[2] * df;
       double* A = acc + 6 * s;
       A[0] += fx;

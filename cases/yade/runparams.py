@@ -1,0 +1,68 @@
+"""Run parameters of the YADE cases: a profile file plus --set overrides, range-checked.
+
+    P = runparams.load("smoke", ["t_end=0.05"], die, extra=REPOSE_DEFAULTS)
+
+Profiles are cases/yade/run_profiles/<profile>.yaml (paper = SPEC values; quick, smoke =
+documented scalings). `extra` adds script-specific parameters with their defaults (e.g.
+the tilting protocol of repose.py); they may be overridden by --set like the others.
+Every error goes through `die(message)` (one line, names the parameter and its range).
+"""
+import math
+from pathlib import Path
+
+import yaml
+
+HERE = Path(__file__).resolve().parent
+
+# parameter: (low, high, inclusive low) -- physical ranges, SI
+RANGES = {
+    "d_over_dx": (1, 100, False), "lattice_velocity": (0, math.inf, False), "H_f_extra_d": (0, 1000, False),
+    "rho_f": (0, math.inf, False), "eta": (0, math.inf, False), "rho_s": (0, math.inf, False),
+    "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False), "gamma_n": (0, math.inf, True),
+    "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
+    "sample_grains": (0, math.inf, False), "sample_fluid": (0, math.inf, False),
+    "sample_contacts": (0, math.inf, False), "checkpoint_wall_s": (0, math.inf, False),
+    "progress_wall_s": (0, math.inf, False), "threads": (1, 1024, True)}
+
+
+def known_profiles():
+    return sorted(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
+
+
+def _convert(k, old, v, die):
+    new = yaml.safe_load(v)
+    if isinstance(old, bool):
+        return str(new).lower() in ("1", "true", "yes", "on")
+    if isinstance(old, (int, float)):
+        try:
+            new = float(new)
+        except (TypeError, ValueError):
+            die(f"--set {k}={v}: {k} must be a number")
+        if isinstance(old, int) and new.is_integer():
+            new = int(new)
+    return new
+
+
+def load(profile, sets, die, extra=None, ranges=None):
+    """Parameters of `profile` with the KEY=VALUE overrides `sets`, checked against RANGES
+    (and `ranges` for the `extra` parameters)."""
+    prof_file = HERE / "run_profiles" / f"{profile}.yaml"
+    if not prof_file.exists():
+        die(f"--profile = '{profile}' is not one of {known_profiles()}")
+    P = dict(extra or {})
+    P.update(yaml.safe_load(prof_file.read_text()))
+    for kv in sets:
+        if "=" not in kv:
+            die(f"--set '{kv}' must be KEY=VALUE")
+        k, v = kv.split("=", 1)
+        if k not in P:
+            die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
+        P[k] = _convert(k, P[k], v, die)
+    for k, (lo, hi, incl) in {**RANGES, **(ranges or {})}.items():
+        v = P[k]
+        if not (isinstance(v, (int, float)) and not isinstance(v, bool)
+                and (v >= lo if incl else v > lo) and v <= hi):
+            die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
+    if P["collision"] not in ("TRT", "BGK"):
+        die(f"collision = {P['collision']} must be TRT or BGK")
+    return P
