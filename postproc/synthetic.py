@@ -14,7 +14,8 @@ import pandas as pd
 
 from . import model
 
-__all__ = ["base_meta", "make_bed", "creep_history", "make_run", "make_prep_history"]
+__all__ = ["base_meta", "make_bed", "creep_history", "make_run", "make_prep_history",
+           "creep_R_mean", "gdot_for_R", "EQ42_TRUTH", "R_truth", "make_grid"]
 
 
 def base_meta(nu_0=0.60, theta_deg=26.0, d=6.9e-4, L=6.0, H=25.0, **kw) -> dict:
@@ -171,3 +172,65 @@ def make_prep_history(n_steps=300, nu_start=0.63, nu_end=0.56, seed=0) -> pd.Dat
         comp = drop * 3 * rng.random() if rng.random() < 0.15 else 0.0
         nu.append(max(nu[-1] - drop + comp, nu_end - 0.002))
     return pd.DataFrame({"n_removed": np.arange(n_steps + 1), "nu": np.asarray(nu)})
+
+
+def creep_R_mean(meta: dict, gdot_creep: float, t_end=0.6, dt=2e-3, c=150.0) -> float:
+    """Creep average (0 < t <= t_trig) of R = 1 - p_f(0)/sigma_zz(0) (Eq. 26) that
+    make_run produces with history creep_history(t, nu_0, gdot_creep=gdot_creep):
+    p_f(0) from Eq. 23 of the imposed eps_dot_zz with the current nu and bed height,
+    sigma_zz(0) from Eq. 16 with the current nu and H_s (as fig15_16.creep_tc)."""
+    t = np.arange(0.0, t_end + 1e-12, dt)
+    _, ezz, _, tt = creep_history(t, meta["nu_0"], gdot_creep=gdot_creep)
+    E = np.concatenate([[0.0], np.cumsum(0.5 * (ezz[1:] + ezz[:-1]) * np.diff(t))])
+    nu = meta["nu_0"] * np.exp(E)
+    pf0 = model.pf_profile(0.0, nu, meta["H_s"] * np.exp(-E), ezz, meta["d_mean"], meta["eta"], c)
+    sig0 = model.sigma_zz_hydrostatic(0.0, nu, meta["H_s"], meta["theta_deg"], meta["rho_s"],
+                                      meta["rho_f"], meta["g"])
+    w = (t > 0) & (t <= tt)
+    return float(np.mean(model.R_from_pressure(pf0, sig0)[w]))
+
+
+def gdot_for_R(meta: dict, R_target: float, t_end=0.6, dt=2e-3) -> float:
+    """Creep shear rate gamma_dot (1/s) of creep_history that makes the creep-averaged
+    <R> of a dense synthetic run equal R_target (> 1: suction while dilating), so that
+    tests can impose Eq. 28 / Eq. 42 with known constants. <R> - 1 is nearly
+    proportional to gamma_dot; a few secant steps converge to 1e-9."""
+    if not R_target > 1.0:
+        raise ValueError(f"R_target = {R_target}: must be > 1 (a dilating bed sucks fluid in)")
+    g = 0.05
+    for _ in range(8):
+        r = creep_R_mean(meta, g, t_end, dt) - 1.0
+        g *= (R_target - 1.0) / r
+    return g
+
+
+# Constants imposed by make_grid on the creep-averaged <R> of the dense runs (Eqs. 28,
+# 41, 42 with nu* and a of creep_history): b = ab / a.
+EQ42_TRUTH = {"s": 0.5, "theta_r_deg": 20.0, "mu_star_r": float(np.tan(np.deg2rad(20.0))),
+              "ab": 0.5, "nu_star": 0.585}
+
+
+def R_truth(theta_deg, nu_0, truth=None) -> float:
+    """<R> of Eq. 42 with the constants ``truth`` (default EQ42_TRUTH)."""
+    c = EQ42_TRUTH if truth is None else truth
+    return float(model.R_theta(theta_deg, c["mu_star_r"], c["s"], c["theta_r_deg"], c["ab"], 1.0,
+                               nu_0, c["nu_star"]))
+
+
+def make_grid(folder: str, thetas, nu0s, t_end=0.6, dt=4e-3, noise_v=1e-4, truth=None,
+              **meta_kw) -> list[str]:
+    """Synthetic runs folder/nu0{nu_0}_th{theta} for every (theta, nu_0); the dense ones
+    (nu_0 > nu*) creep at the shear rate that gives <R> = R_truth(theta, nu_0), so
+    Eq. 28 holds at each angle and Eq. 42 across angles with known s, theta_r.
+    Returns the run folders."""
+    out = []
+    for k, (th, nu0) in enumerate((th, n) for th in thetas for n in nu0s):
+        meta = base_meta(nu_0=nu0, theta_deg=th, **meta_kw)
+        d = os.path.join(folder, f"nu0{nu0:.3f}_th{th:g}")
+        hist = None
+        if nu0 > 0.585:
+            g = gdot_for_R(meta, R_truth(th, nu0, truth), t_end, dt)
+            hist = (lambda t, nu0=nu0, g=g: creep_history(t, nu0, gdot_creep=g))
+        make_run(d, meta, t_end=t_end, dt=dt, seed=k, history=hist, noise_v=noise_v)
+        out.append(d)
+    return out

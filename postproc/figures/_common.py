@@ -66,3 +66,16 @@ def label_run(run: Run, theta=False) -> str:
 
 def colours(n):
     return plt.cm.viridis(np.linspace(0, 0.9, max(n, 1)))
+
+
+def slice_profiles(run: Run) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """Slice profiles of every sample on the default slices (4 d thick, every 4 d):
+    grains (observables.profiles: t, z, z_mean, nu, vx, vy, vz) and fluid
+    (observables.fluid_profiles: t, z, p_f, ux, uy, uz; None without fluid).
+    z = slice centre above the base (m). Cached on the Run object."""
+    cache = run.extra.setdefault("_analysis", {})
+    if "profiles" not in cache:
+        pr = ob.profiles(run.grains, run.meta)
+        fl = ob.fluid_profiles(run.fluid, run.meta) if run.fluid is not None and len(run.fluid) else None
+        cache["profiles"] = (pr, fl)
+    return cache["profiles"]

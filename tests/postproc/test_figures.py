@@ -101,3 +101,195 @@ def test_fig18_fig19(runs, tmp_path):
     assert abs(th[0] - 90) < 10 and abs(th[-1] - 60) < 10
     ac = t18[t18.y_name == "a_c"]["y"].to_numpy()
     assert ac[-1] > ac[0]
+
+
+# ---------------------------------------------------------------- theta x nu_0 grid
+# synthetic.make_grid: dense beds creep at the shear rate that makes <R> follow Eq. 42
+# with synthetic.EQ42_TRUTH (s = 0.5, theta_r = 20 deg, mu*(theta_r) = tan 20, ab = 0.5,
+# nu* = 0.585); tan psi(t) = a (nu_0 - nu*) sin(pi t / t_trig), a = 2 (creep_history).
+THETAS = [24.0, 26.0, 28.0]
+GRID_NU0 = [0.57, 0.59, 0.61, 0.63]
+TRUTH = synthetic.EQ42_TRUTH
+
+
+@pytest.fixture(scope="module")
+def grid(tmp_path_factory):
+    base = tmp_path_factory.mktemp("grid")
+    synthetic.make_grid(str(base), THETAS, GRID_NU0)
+    out = {}
+    for th in THETAS:
+        for nu0 in GRID_NU0:
+            out[(nu0, th)] = schema.load_run(str(base / f"nu0{nu0:.3f}_th{th:g}"))
+    return out
+
+
+def _truth_history(nu0, th, t):
+    """(gamma_dot, eps_dot_zz, tan_psi, t_trig) imposed on the grid run (nu0, th)."""
+    meta = synthetic.base_meta(nu_0=nu0, theta_deg=th)
+    g = synthetic.gdot_for_R(meta, synthetic.R_truth(th, nu0), 0.6, 4e-3)
+    return synthetic.creep_history(np.asarray(t, float), nu0, gdot_creep=g)
+
+
+def _tt(nu0):
+    return 0.35 * (nu0 - 0.585) / 0.03
+
+
+def test_gdot_for_R_imposes_R():
+    meta = synthetic.base_meta(nu_0=0.61, theta_deg=26.0)
+    g = synthetic.gdot_for_R(meta, 1.08)
+    assert synthetic.creep_R_mean(meta, g) == pytest.approx(1.08, abs=1e-9)
+    with pytest.raises(ValueError, match="R_target"):
+        synthetic.gdot_for_R(meta, 0.9)
+
+
+def test_fig07_theta_series(grid, tmp_path):
+    from postproc.figures import fig07
+    runs = [grid[(0.63, th)] for th in THETAS]
+    tab = _check_files(fig07.make(runs, str(tmp_path / "fig07")))
+    assert set(tab.panel) == {"a", "b", "c"}
+    for th in THETAS:
+        trig = tab[tab.series == f"theta={th:g}:trigger"]["x"].iloc[0]
+        assert trig == pytest.approx(_tt(0.63), abs=0.02)
+        c = tab[(tab.panel == "c") & (tab.series == f"theta={th:g}") & (tab.x > 0.02) & (tab.x < trig - 0.02)]
+        assert len(c) > 20 and (c["y"] < 0).all()           # suction during the creep
+    # steeper slope -> faster creep (Eq. 42 imposes a larger <R>) -> more dilation at t_trig
+    nu_end = [tab[(tab.panel == "b") & (tab.series == f"theta={th:g}") & (tab.x <= 0.5)]["y"].iloc[-1]
+              - tab[(tab.panel == "b") & (tab.series == f"theta={th:g}")]["y"].iloc[0] for th in THETAS]
+    assert nu_end[0] > nu_end[1] > nu_end[2]
+
+
+def test_fig08_trigger_table_and_model_lines(grid, tmp_path):
+    from postproc.figures import fig08
+    tab = _check_files(fig08.make(list(grid.values()), str(tmp_path / "fig08")))
+    for th in THETAS:
+        a = tab[(tab.panel == "a") & (tab.series == f"theta={th:g}")]
+        assert len(a) == 3                                   # the dilating beds 0.59..0.63
+        for nu0, tt in zip(a["x"], a["y"]):
+            assert tt == pytest.approx(_tt(nu0), abs=0.02)
+            # nu_trig/nu(0) = exp(int_0^t_trig eps_dot_zz dt) of the imposed motion
+            t = np.linspace(0, tt, 2001)
+            _, ezz, _, _ = _truth_history(nu0, th, t)
+            want = np.exp(np.trapezoid(ezz, t))
+            got = tab[(tab.panel == "b") & (tab.series == f"theta={th:g}") & np.isclose(tab.x, nu0)]["y"]
+            assert got.iloc[0] == pytest.approx(want, abs=2e-4)
+        m = tab[(tab.panel == "a") & (tab.series == f"theta={th:g}:Eq36")]
+        K, ns = m["K_s"].iloc[0], m["nu_star"].iloc[0]
+        x = m["x"].iloc[30]
+        assert m["y"].iloc[30] == pytest.approx(K * x ** 2 * (x - ns) / (1 - x) ** 3, rel=1e-12)
+        b = tab[(tab.panel == "b") & (tab.series == f"theta={th:g}:Eq37")]
+        x, a_, e = b["x"].iloc[30], b["a"].iloc[0], b["eps_zx_trig_mean"].iloc[0]
+        assert b["y"].iloc[30] == pytest.approx(1 - a_ * (x - ns) * e, rel=1e-12)
+        assert abs(ns - 0.585) < 0.005
+
+
+def test_fig10_heights(grid, tmp_path):
+    from postproc import model
+    from postproc.figures import fig10
+    run = grid[(0.63, 26.0)]
+    tab = _check_files(fig10.make([run], str(tmp_path / "fig10")))
+    assert tab.series.nunique() == 6
+    m = run.meta
+    t0 = 0.25                                                # mid-creep
+    gd, ezz, _, _ = _truth_history(0.63, 26.0, [t0])
+    for z in sorted(set(tab.z_m))[1:-1]:                     # interior slices (whole slab in the bed)
+        a = tab[(tab.panel == "a") & np.isclose(tab.z_m, z)]
+        vx = np.interp(t0, a["x"], a["y"])
+        assert vx == pytest.approx(gd[0] * z, rel=0.03)      # affine v_x = gamma_dot z
+        b = tab[(tab.panel == "b") & np.isclose(tab.z_m, z)]
+        pf = np.interp(t0, b["x"], b["y"])
+        want = model.pf_profile(z, m["nu_0"], m["H_s"], ezz[0], m["d_mean"], m["eta"])
+        assert pf == pytest.approx(want, rel=0.05)           # Eq. 23 imposed (slab average, ~1 %)
+
+
+def test_fig11_fig12_creep_profiles(grid, tmp_path):
+    from postproc.figures import fig11_12
+    runs = [grid[(0.63, th)] for th in THETAS] + [grid[(0.57, 26.0)]]   # loose: no creep, skipped
+    t11 = _check_files(fig11_12.make11(runs, str(tmp_path / "fig11")))
+    t12 = _check_files(fig11_12.make12(runs, str(tmp_path / "fig12")))
+    assert set(t11.series) == {f"theta={th:g}" for th in THETAS}
+    d = runs[0].d
+    for th in THETAS:
+        gd, _, _, _ = _truth_history(0.63, th, [0.1])
+        a = t11[(t11.panel == "a") & (t11.series == f"theta={th:g}") & (t11.x > 5 * d) & (t11.x < 20 * d)]
+        np.testing.assert_allclose(a["y"], gd[0] * a["x"], rtol=0.1)   # creep <v_x> = gamma_dot z (+ post-trigger samples)
+        # <tan psi> = mean of a (nu0 - nu*) sin(pi t / t_trig) over [0, t_trig] = 2/pi a (nu0 - nu*)
+        bed = t12[t12.series == f"theta={th:g}:bed"]["y"].iloc[0]
+        assert bed == pytest.approx(2 / np.pi * 2.0 * (0.63 - 0.585), rel=0.08)
+        # Eq. 23 line equals the hand-computed formula at one height
+        m = t12[t12.series == f"theta={th:g}:Eq23"]
+        r = m.iloc[20]
+        want = (150 * r.eta_Pa_s * r.nu_creep ** 2 * (r.H_s_m ** 2 - r.x ** 2) * r.eps_dot_zz_creep_1_s
+                / (2 * r.d_m ** 2 * (1 - r.nu_creep) ** 3))
+        assert r.y == pytest.approx(want, rel=1e-12)
+        # and the creep-averaged measured pressure follows it (within 10 % of p_f(0))
+        data = t12[(t12.panel == "a") & (t12.series == f"theta={th:g}")]
+        model_at = np.interp(data["x"], m["x"], m["y"])
+        assert np.max(np.abs(data["y"] - model_at)) < 0.1 * abs(m["y"].iloc[0])
+        assert m["y"].iloc[0] < 0
+
+
+def test_fig11_without_creep_is_an_error(grid, tmp_path):
+    from postproc.figures import fig11_12
+    with pytest.raises(ValueError, match="creep phase"):
+        fig11_12.make11([grid[(0.57, 26.0)]], str(tmp_path / "fig11"))
+
+
+def test_fig14_eq28(grid, tmp_path):
+    from postproc.figures import fig14
+    tab = _check_files(fig14.make(list(grid.values()), str(tmp_path / "fig14")))
+    for th in THETAS:
+        dat = tab[tab.series == f"theta={th:g}"]
+        assert len(dat) == 3
+        want = [np.tan(np.deg2rad(th)) / synthetic.R_truth(th, nu) for nu in dat["x"]]
+        np.testing.assert_allclose(dat["y"], want, rtol=0.01)   # <R> measured as imposed
+        f = tab[tab.series == f"theta={th:g}:Eq28"].iloc[0]
+        mu_true = TRUTH["mu_star_r"] + TRUTH["s"] * (np.tan(np.deg2rad(th)) - np.tan(np.deg2rad(20)))
+        assert abs(f.mu_star - mu_true) < 0.01
+        assert abs(f.ab - TRUTH["ab"]) < 0.15
+
+
+def test_fig17_eq35(grid, tmp_path):
+    from postproc.figures import fig17
+    tab = _check_files(fig17.make(list(grid.values()), str(tmp_path / "fig17")))
+    d = tab[tab.series.str.startswith("theta=")]
+    assert len(d) == 9 and (d["y"] > 0).all()
+    np.testing.assert_allclose(d["y"], d["t_trig_s"] / d["t_c_s"], rtol=1e-12)
+    m = tab[tab.series == "Eq35"]
+    r = m.iloc[10]
+    assert r.y == pytest.approx(r.a * (r.x - r.nu_star) * r.eps_zx_trig_mean, rel=1e-12)
+    # synthetic creep: t_c = 1/<|eps_dot_zz|> (Eqs. 23, 26, 30 consistent), so
+    # t_trig/t_c = <tan psi> gamma_dot t_trig = (2/pi) a (nu_0 - nu*) eps_zx^trig
+    pred = 2 / np.pi * 2.0 * (d["x"] - 0.585) * d["eps_zx_trig"]
+    np.testing.assert_allclose(d["y"], pred, rtol=0.15)
+
+
+def test_fig20_theta_series(grid, tmp_path):
+    from postproc.figures import fig20
+    tab = _check_files(fig20.make([grid[(0.63, th)] for th in THETAS], str(tmp_path / "fig20")))
+    for th in THETAS:
+        a = tab[tab.series == f"theta={th:g}"]["y"].to_numpy()
+        assert len(a) > 30 and a[-1] > a[0] + 0.2            # synthetic: anisotropy grows
+    assert tab.series.str.endswith(":failure").sum() == 3
+
+
+def test_fig21_recovers_s_and_theta_r(grid, tmp_path):
+    from postproc.figures import fig21
+    res = fig21.make(list(grid.values()), str(tmp_path / "fig21"))
+    tab = _check_files(res)
+    c = res["constants"]
+    assert abs(c["s"] - TRUTH["s"]) < max(3 * c["s_err"], 0.05)
+    assert abs(c["theta_r_deg"] - TRUTH["theta_r_deg"]) < max(3 * c["theta_r_deg_err"], 1.0)
+    assert c["s_err"] < 0.2 and c["theta_r_deg_err"] < 2.0
+    r = tab[tab.series == "nu0=0.610:Eq42"].iloc[40]
+    T, Tr = r.x, np.tan(np.deg2rad(r.theta_r_deg))
+    want = T / (r.mu_star_r + r.s * (T - Tr) + r.ab * (0.61 - r.nu_star))
+    assert r.y == pytest.approx(want, rel=1e-10)
+    lin = tab[tab.series == "nu0=0.610:Eq42_linear"]
+    at_r = np.interp(Tr, lin["x"], lin["y"])                 # tangent at theta_r
+    assert at_r == pytest.approx(Tr / (r.mu_star_r + r.ab * (0.61 - r.nu_star)), rel=1e-3)
+    # theta_r from a tilting test given: s and mu*(theta_r) fitted, theta_r fixed
+    res2 = fig21.make(list(grid.values()), str(tmp_path / "fig21b"), theta_r_deg=20.0)
+    c2 = res2["constants"]
+    assert c2["theta_r_deg"] == 20.0 and c2["theta_r_measured"]
+    assert abs(c2["s"] - TRUTH["s"]) < 0.05
+    assert abs(c2["mu_star_r"] - TRUTH["mu_star_r"]) < 0.01

@@ -1,0 +1,59 @@
+"""Fig. 8: trigger time t_trig and nu_trig/nu_0 vs nu_0 per theta, with model lines:
+(a) Eq. 36, t_trig = K nu_0^2 (nu_0 - nu*) / (1 - nu_0)^3, K (s) fitted per angle
+    (fits.fit_trigger_scaling), nu* from Eq. 13 (_runtable.model_fits);
+(b) Eq. 37, nu_trig/nu_0 = 1 - a (nu_0 - nu*) eps_zx^trig with a, nu* from Eq. 13
+    and the mean failure strain of the angle's dilating runs (no free parameter).
+Only dilating runs (a trigger found) have a t_trig. nu_trig/nu_0 divides by the
+measured nu at the first sample (as Fig. 15), not the nominal nu_0 of run.json, so
+that the plotted ratio is the relative compaction/dilation of the bed itself."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from .. import fits, model
+from ._common import colours, long_table, save
+from ._runtable import model_fits, run_table
+
+
+def make(runs, out_base: str) -> dict:
+    tab = run_table(runs)
+    mf = model_fits(tab)
+    a, ns = mf["a"][0], mf["nu_star"][0]
+    if not (np.isfinite(a) and np.isfinite(ns)):
+        raise ValueError("Fig. 8 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
+    dil = tab[tab["dilating"]]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.5, 3.4))
+    rows = []
+    ths = sorted(dil["theta_deg"].unique())
+    for th, c in zip(ths, colours(len(ths))):
+        g = dil[dil["theta_deg"] == th]
+        s = f"theta={th:g}"
+        lab = rf"$\theta$ = {th:g}°"
+        a1.plot(g["nu_0"], g["t_trig"], "o", color=c, label=lab)
+        y = g["nu_trig"] / g["nu_start"]
+        a2.plot(g["nu_0"], y, "o", color=c, label=lab)
+        rows += [long_table("a", s, g["nu_0"], g["t_trig"], "nu_0", "t_trig_s", theta_deg=th),
+                 long_table("b", s, g["nu_0"], y, "nu_0", "nu_trig_over_nu0", theta_deg=th)]
+        xl = np.linspace(ns, g["nu_0"].max() + 0.005, 60)
+        K = fits.fit_trigger_scaling(g["nu_0"], g["t_trig"], ns)
+        a1.plot(xl, model.t_trig_scaling(xl, ns, K["K"]), "-", color=c, lw=1)
+        rows.append(long_table("a", s + ":Eq36", xl, model.t_trig_scaling(xl, ns, K["K"]), "nu_0",
+                               "t_trig_s", theta_deg=th, K_s=K["K"], nu_star=ns))
+        e = float(g["eps_zx_trig"].mean())
+        yl = model.nu_trig_over_nu0(xl, a, ns, e)
+        a2.plot(xl, yl, "-", color=c, lw=1)
+        rows.append(long_table("b", s + ":Eq37", xl, yl, "nu_0", "nu_trig_over_nu0", theta_deg=th,
+                               a=a, nu_star=ns, eps_zx_trig_mean=e))
+    a1.plot([], [], "k-", lw=1, label=rf"Eq. 36, $K$ fitted, $\nu^*$ = {ns:.3f}")
+    a2.plot([], [], "k-", lw=1, label=rf"Eq. 37, $a$ = {a:.2f}, $\langle\varepsilon_{{zx}}^{{trig}}\rangle_\theta$")
+    a1.set_ylabel(r"$t_{trig}$ (s)")
+    a2.set_ylabel(r"$\nu_{trig}/\nu_0$ (-)")
+    for ax in (a1, a2):
+        ax.set_xlabel(r"$\nu_0$ (-)")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="best", fontsize=7)
+    a2.ticklabel_format(axis="y", useOffset=False)
+    fig.tight_layout()
+    return save(fig, out_base, pd.concat(rows, ignore_index=True))
