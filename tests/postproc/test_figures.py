@@ -293,3 +293,28 @@ def test_fig21_recovers_s_and_theta_r(grid, tmp_path):
     assert c2["theta_r_deg"] == 20.0 and c2["theta_r_measured"]
     assert abs(c2["s"] - TRUTH["s"]) < 0.05
     assert abs(c2["mu_star_r"] - TRUTH["mu_star_r"]) < 0.01
+
+
+def test_fig03_snapshot(runs, tmp_path):
+    from postproc.figures import fig03
+    run = runs[-1]                                           # nu0 = 0.63, dense
+    tab = _check_files(fig03.make([run], str(tmp_path / "fig03"), max_contacts=400))
+    t0 = tab["t"].iloc[0]
+    assert (tab["t"] == t0).all()
+    # default time: strongest base suction of the creep, tan psi+ sin(pi t/t_trig) x const
+    # shear rate peaks at t_trig/2 (contacts sampled every 10 ms)
+    assert t0 == pytest.approx(0.5 * 0.35 * (0.63 - 0.585) / 0.03, abs=0.02)
+    g = run.grains[np.isclose(run.grains["t"], t0)]
+    gr = tab[tab.kind.isin(["grain", "base_grain"])]
+    assert len(gr) == len(g) and (tab.kind == "base_grain").sum() == int(g["fixed"].sum())
+    np.testing.assert_allclose(np.sort(gr["value"]), np.sort(np.sqrt(g.vx ** 2 + g.vy ** 2 + g.vz ** 2)))
+    assert (gr["x"] >= 0).all() and (gr["x"] < run.meta["L_x"]).all()   # wrapped into the cell
+    ct = tab[tab.kind == "contact"]
+    c = run.contacts[np.isclose(run.contacts["t"], t0)]
+    assert len(ct) == 400 and ct["value"].min() >= np.sort(c["fn"])[-400]   # the strongest ones
+    seg = np.sqrt((ct.x2 - ct.x) ** 2 + (ct.y2 - ct.y) ** 2 + (ct.z2 - ct.z) ** 2)
+    np.testing.assert_allclose(seg, run.d, rtol=1e-9)        # |l| = d in the synthetic contacts
+    pf = tab[tab.kind == "p_f"]
+    f = run.fluid[np.isclose(run.fluid["t"], t0)]
+    np.testing.assert_allclose(pf["value"].to_numpy(), f["p_f"].to_numpy())
+    assert pf["value"].min() < 0

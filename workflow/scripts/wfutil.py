@@ -149,8 +149,8 @@ def ref_backend(config: dict) -> str:
 # backend), 'backends' (every run of every backend), 'none'.
 FIGURES = {
     "02": ("packing fraction vs number of grains removed (preparation)", "prep", ""),
-    "03": ("snapshot: contacts, grain velocities and excess pressure (3D render)", "dense_main",
-           "3D render (ParaView/VTK snapshots from the run) not implemented in postproc"),
+    "03": ("snapshot: contacts, grain velocities and excess pressure (3D render, matplotlib)",
+           "dense_main", ""),
     "04": ("space-time maps v_x(z,t) and p_f(z,t), loose and dense, theta_main", "fig04", ""),
     "05": ("v_x^cm(t) and nu(t) for all nu_0 at theta_main", "main", ""),
     "06": ("p_f(z=0,t) and tan psi(t), trigger marked", "main", ""),
