@@ -318,3 +318,26 @@ def test_fig03_snapshot(runs, tmp_path):
     f = run.fluid[np.isclose(run.fluid["t"], t0)]
     np.testing.assert_allclose(pf["value"].to_numpy(), f["p_f"].to_numpy())
     assert pf["value"].min() < 0
+
+
+def test_figS3_validation_sheet(tmp_path):
+    """LBM validation numbers (postproc.validation_data, same setups and references as
+    tests/lbm) with the acceptance levels of those tests, and the sheet made from them.
+    Needs the lbmcore module (built by make build; containers/run puts it on PYTHONPATH)."""
+    pytest.importorskip("lbmcore", reason="lbmcore not built (make build)")
+    from postproc import validation_data
+    from postproc.figures import figS3
+    df = validation_data.collect(drag_cases=((4, 14),), log=lambda *a: None)
+    E = df[df.case == "poiseuille_error"]
+    bgk = E[E.series.str.startswith("BGK")]
+    assert abs(figS3.order(bgk["x"], bgk["y"]) - 2.0) < 0.15 and (bgk["y"] > 1e-3).all()
+    assert (E[E.series.str.startswith("TRT")]["y"] < 1e-11).all()      # TRT: exact parabola
+    T = df[df.case == "tgv_error"]
+    assert (T["y"] < 0.01).all()                                        # SPEC: 1 %
+    for _, g in T.groupby("series"):
+        assert abs(figS3.order(g["x"], g["y"]) - 2.0) < 0.3
+    D = df[df.case == "sphere_drag"]
+    assert len(D) == 2 and (np.abs(D["rel_error"]) < 0.05).all()       # measured +-3 % at a/dx = 4
+    np.testing.assert_allclose(D["ref"], D["y"] / (1 + D["rel_error"]), rtol=1e-12)
+    tab = _check_files(figS3.make(df, str(tmp_path / "figS3")))
+    assert set(tab["case"]) == {"poiseuille_profile", "poiseuille_error", "tgv_error", "sphere_drag"}

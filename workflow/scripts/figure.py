@@ -3,6 +3,7 @@ a labelled placeholder (placeholder.py). With figure_errors = placeholder a figu
 that postproc cannot make from these runs (e.g. a fit with too few runs in the smoke
 grid) is also a labelled placeholder (status "error", the exception in the log and in
 the .json); with figure_errors = fail the job fails."""
+import os
 import sys
 import traceback
 
@@ -15,6 +16,7 @@ import placeholder  # noqa: E402
 from postproc.figures import FIGURES as PP  # noqa: E402
 
 smk = snakemake  # noqa: F821
+os.environ.setdefault("OMP_NUM_THREADS", str(smk.threads))   # S3 runs lbmcore (OpenMP) here
 fig = smk.wildcards.fig
 caption, sel, missing = wfutil.FIGURES[fig]
 out_base = str(smk.output[0])[: -len(".pdf")]

@@ -172,8 +172,8 @@ FIGURES = {
     "S1": ("backend comparison (same beds, every backend)", "backends",
            "backend comparison figure not implemented (needs a second backend: LIGGGHTS)"),
     "S2": ("OpenFOAM cross-check", "none", "OpenFOAM cross-check not implemented (no OpenFOAM case yet)"),
-    "S3": ("LBM fluid solver validation sheet", "none",
-           "validation sheet not implemented (numbers exist in tests/lbm; no sheet maker yet)"),
+    "S3": ("LBM fluid solver validation sheet (Poiseuille, Taylor-Green, sphere drag; "
+           "postproc.validation_data runs lbmcore, ~1 min)", "none", ""),
 }
 
 

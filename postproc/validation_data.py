@@ -1,0 +1,149 @@
+"""Numbers of the LBM fluid-solver validation sheet (Fig. S3), from short lbmcore runs
+set up exactly as the solver's tests (tests/lbm/, reference values and definitions in
+tests/lbm/lbm_helpers.py; lattice units dx = 1 mm, dt = 1 ms, rho = 1000 kg/m^3, so
+every number below is SI):
+
+  poiseuille_profile  steady body-force driven channel between two no-slip walls
+                      (half-way bounce-back), nz = 16, BGK tau = 1.5 and TRT tau = 1.5:
+                      u_x(z) vs the parabola u = g z (H - z) / (2 nu)
+  poiseuille_error    max |u - u_exact| / max u_exact vs nz = 8, 16, 32 (BGK, tau = 1.5:
+                      second order; TRT is exact to round-off)
+  tgv_error           Taylor-Green vortex decay-rate error |k_meas/k_exact - 1| vs
+                      N = 16, 32, 64 (TRT tau = 0.6 and BGK tau = 0.8, diffusive scaling)
+  sphere_drag         fixed sphere in a periodic cube (simple cubic array, solid fraction
+                      c = 0.0335) at a/dx = 4 (L = 20) and 6 (L = 30), interpolated (BFL)
+                      and simple bounce-back: K = F/(6 pi eta a U_s) vs the
+                      Sangani-Acrivos series
+
+Long CSV: case, series, x_name, x, y_name, y, ref (the analytic/published value where
+one exists), plus the case parameters. Runtime ~1 min on one core.
+
+    python3 -m postproc.validation_data --out results/validation/lbm_validation.csv
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+import pandas as pd
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
+_LBM_TESTS = os.path.join(_HERE, "..", "tests", "lbm")
+
+
+def _helpers():
+    """lbmcore and the test helpers (the same definitions and reference values as the
+    solver's tests). ImportError with the reason when lbmcore is not built."""
+    try:
+        import lbmcore
+    except ImportError as e:
+        raise ImportError(f"validation_data needs the lbmcore module (make build; PYTHONPATH=build/python): {e}") from e
+    if _LBM_TESTS not in sys.path:
+        sys.path.insert(0, _LBM_TESTS)
+    import lbm_helpers
+    return lbmcore, lbm_helpers
+
+
+def _rows(case, series, xname, x, yname, y, ref=None, **extra):
+    x = np.atleast_1d(np.asarray(x, float))
+    df = pd.DataFrame({"case": case, "series": series, "x_name": xname, "x": x, "y_name": yname,
+                       "y": np.atleast_1d(np.asarray(y, float)),
+                       "ref": np.nan if ref is None else np.atleast_1d(np.asarray(ref, float))})
+    for k, v in extra.items():
+        df[k] = v
+    return df
+
+
+def poiseuille(nz, tau, collision, g_lat=1e-5):
+    """Steady force-driven channel (tests/lbm/test_channel_flows.poiseuille_error setup).
+    Returns z (m), u_x (m/s), u_exact (m/s)."""
+    lbmcore, H = _helpers()
+    g = g_lat * H.DX / H.DT ** 2 * (16.0 / nz) ** 2
+    p = H.params((2, 2, nz), tau, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()},
+                 collision=collision, body_accel=[g, 0.0, 0.0])
+    f = lbmcore.Fluid(p)
+    f.step(int(20 * nz * nz / ((tau - 0.5) / 3)))     # ~20 viscous times: transient ~ e^-200
+    nu = p.eta / H.RHO
+    z = (np.arange(nz) + 0.5) * H.DX
+    return z, f.velocity_field()[0, 0, :, 0].copy(), g / (2 * nu) * z * (nz * H.DX - z)
+
+
+def tgv_rate_error(N, tau, collision, u0_lat=0.04):
+    """Relative decay-rate error of the Taylor-Green vortex on N x N x 1
+    (tests/lbm/test_taylor_green.tgv_rate_error setup)."""
+    lbmcore, H = _helpers()
+    U = u0_lat * 16.0 / N * H.DX / H.DT
+    p = H.params((N, N, 1), tau, collision=collision)
+    f = lbmcore.Fluid(p)
+    k = 2 * np.pi / (N * H.DX)
+    x = (np.arange(N) + 0.5) * H.DX
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    mode = np.sin(k * X) * np.cos(k * Y)
+    vel = np.zeros((N, N, 1, 3))
+    vel[..., 0, 0] = U * mode
+    vel[..., 0, 1] = -U * np.cos(k * X) * np.sin(k * Y)
+    pres = -p.rho * U ** 2 / 4 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
+    f.set_equilibrium(velocity=vel, pressure=pres[..., None])
+    rate = 2 * (p.eta / p.rho) * k * k
+    nsteps = int(round(1.0 / rate / H.DT))
+    ts, amp = [], []
+    for _ in range(40):
+        f.step(max(1, nsteps // 40))
+        ts.append(f.time)
+        amp.append(np.sum(f.velocity_field()[..., 0, 0] * mode) / np.sum(mode * mode))
+    slope = np.polyfit(np.array(ts[10:]), np.log(np.array(amp[10:])), 1)[0]
+    return -slope / rate - 1.0
+
+
+def collect(drag_cases=((4, 20), (6, 30)), log=print) -> pd.DataFrame:
+    lbmcore, H = _helpers()
+    C = lbmcore.Collision
+    out = []
+    t0 = time.time()
+    for name, col in (("BGK", C.BGK), ("TRT", C.TRT)):
+        z, u, ex = poiseuille(16, 1.5, col)
+        out.append(_rows("poiseuille_profile", f"{name} tau=1.5 nz=16", "z_m", z, "u_x_m_s", u, ex,
+                         H_m=16 * H.DX))
+    for name, col in (("BGK", C.BGK), ("TRT", C.TRT)):
+        for nz in (8, 16, 32):
+            z, u, ex = poiseuille(nz, 1.5, col)
+            out.append(_rows("poiseuille_error", f"{name} tau=1.5", "nz", nz, "max_rel_error",
+                             np.max(np.abs(u - ex)) / ex.max()))
+    log(f"validation_data: Poiseuille done ({time.time() - t0:.1f} s)")
+    for name, col, tau in (("TRT", C.TRT, 0.6), ("BGK", C.BGK, 0.8)):
+        for N in (16, 32, 64):
+            e = tgv_rate_error(N, tau, col)
+            out.append(_rows("tgv_error", f"{name} tau={tau}", "N", N, "rate_rel_error", abs(e),
+                             signed_error=e))
+    log(f"validation_data: Taylor-Green done ({time.time() - t0:.1f} s)")
+    for bfl in (True, False):
+        for a, L in drag_cases:
+            r = H.fixed_sphere_drag(a, L, bfl)
+            out.append(_rows("sphere_drag", "interpolated BB (BFL)" if bfl else "simple bounce-back",
+                             "a_over_dx", a, "K", r["K"], r["K_SA"], L_over_dx=L, c=r["c"],
+                             rel_error=r["err"], steps=r["steps"]))
+            log(f"validation_data: drag a/dx = {a}, BFL = {bfl}: K = {r['K']:.4f} "
+                f"(SA {r['K_SA']:.4f}, {100 * r['err']:+.2f} %), {time.time() - t0:.1f} s")
+    return pd.concat(out, ignore_index=True)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", required=True, help="CSV file to write")
+    a = ap.parse_args(argv)
+    if not a.out.endswith(".csv"):
+        ap.error(f"--out {a.out!r}: must end in .csv")
+    df = collect()
+    d = os.path.dirname(a.out)
+    if d:
+        os.makedirs(d, exist_ok=True)
+    df.to_csv(a.out + ".tmp", index=False)
+    os.replace(a.out + ".tmp", a.out)
+    print(f"validation_data: wrote {a.out} ({len(df)} rows)")
+
+
+if __name__ == "__main__":
+    main()
