@@ -30,7 +30,7 @@ import time
 import numpy as np
 import pandas as pd
 
-_HERE = os.path.dirname(os.path.abspath(__file__))
+_HERE = os.path.dirname(os.path.realpath(__file__))   # through a symlinked postproc/ too
 _LBM_TESTS = os.path.join(_HERE, "..", "tests", "lbm")
 
 

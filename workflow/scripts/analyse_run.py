@@ -32,12 +32,20 @@ out = {
     "R_mean": tc["R_mean"], "t_c": tc["t_c"],
     "vx_cm_end": float(last["vx_cm"]), "nu_end": float(last["nu"]), "eps_zx_end": float(last["eps_zx"]),
     "p_f0_min": float(ts["p_f0"].min()) if "p_f0" in ts else None,
+    "p_f0_absmax": float(ts["p_f0"].abs().max()) if "p_f0" in ts else None,
 }
-# numbers of run.json worth a line in the report (whatever the backend wrote of them)
-for k in ("status", "kappa", "max_mach", "mach_max", "tau", "dt_DEM", "dt_LBM", "substeps",
-          "d_over_dx", "wall_time_s", "wall_time", "git_commit"):
-    if k in m and not isinstance(m[k], (dict, list)):
-        out["run_" + k] = m[k]
+# numbers of run.json worth a line in the report (whatever the backend wrote of them),
+# top level first, then run.json's "derived" block (cases/yade/avalanche.py puts kappa,
+# tau, dt_*, substeps, d_over_dx and max_mach_seen there)
+derived = m.get("derived") if isinstance(m.get("derived"), dict) else {}
+for k in ("status", "kappa", "max_mach", "mach_max", "max_mach_seen", "tau", "dt_DEM", "dt_LBM",
+          "substeps", "d_over_dx", "wall_time_s", "wall_time", "git_commit"):
+    for src in (m, derived):
+        if k in src and not isinstance(src[k], (dict, list)):
+            out["run_" + k] = src[k]
+            break
+mach = [out.get("run_" + k) for k in ("max_mach", "mach_max", "max_mach_seen")]
+out["max_mach"] = next((x for x in mach if x is not None), None)
 wfutil.write_json(smk.output.json, out)
 ts.to_csv(smk.output.ts, index=False)
 print("analyse_run:", out)

@@ -66,24 +66,32 @@ for k, sym, meaning in CONSTANTS + [(k, k.replace("mu_star_th", "mu*(theta = ") 
 L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of points used.", ""]
 
 L += ["## Runs", "",
-      "| backend | nu_0 | theta (deg) | status | t_end (s) | dilating | tan psi+ | t_trig (s) | nu_trig "
-      "| eps_zx^trig | <R> | t_c (s) | v_x^cm end (m/s) | nu end | kappa | wall (s) |",
-      "| --- " * 16 + "|"]
+      "| backend | nu_0 | theta (deg) | status | t_end (s) | dilating | max abs p_f(0) (Pa) | tan psi+ "
+      "| t_trig (s) | nu_trig | eps_zx^trig | <R> | t_c (s) | v_x^cm end (m/s) | nu end | kappa "
+      "| max Mach | wall (s) |",
+      "| --- " * 18 + "|"]
 for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
     wall = r.get("run_wall_time_s", r.get("run_wall_time"))
     L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {r.get('run_status', '?')} "
-             f"| {fmt(r['t_end'])} | {'yes' if r['dilating'] else 'no'} | {fmt(r['tan_psi_max'], 3)} "
+             f"| {fmt(r['t_end'])} | {'yes' if r['dilating'] else 'no'} | {fmt(r.get('p_f0_absmax'), 3)} "
+             f"| {fmt(r['tan_psi_max'], 3)} "
              f"| {fmt(r['t_trig'], 3)} | {fmt(r['nu_trig'])} | {fmt(r['eps_zx_trig'], 3)} "
              f"| {fmt(r['R_mean'], 3)} | {fmt(r['t_c'], 3)} | {fmt(r['vx_cm_end'], 3)} "
-             f"| {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} | {fmt(wall, 3)} |")
-L += [""]
+             f"| {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} | {fmt(r.get('max_mach'), 3)} "
+             f"| {fmt(wall, 3)} |")
+L += ["", "max abs p_f(0): largest excess pore pressure magnitude at the base over the run; "
+      "tan psi+: peak of the median-filtered dilatancy; max Mach: the fluid solver's maximum "
+      "over the run (run.json); – = not available.", ""]
 
 n_ok = sum(f["status"] == "ok" for f in figs)
 L += ["## Figures", "", f"{n_ok} of {len(figs)} made from the data; the others are labelled "
-      "placeholders (status below).", ""]
+      "placeholders (status below).", "", "| figure | caption | status | runs read |", "| --- | --- | --- | --- |"]
+L += [f"| [{f['figure']}](#fig-{f['figure'].lower()}) | {f['caption']} | {f['status']}"
+      + (f": {f['reason']}" if f["status"] != "ok" else "") + f" | {len(f['inputs'])} |" for f in figs]
+L += [""]
 for f in figs:
     base = f"figures/fig{f['figure']}"
-    L += [f"### Fig. {f['figure'].lstrip('0')} — {f['caption']}", ""]
+    L += [f'<a id="fig-{f["figure"].lower()}"></a>', "", f"### Fig. {f['figure'].lstrip('0')} — {f['caption']}", ""]
     if f["status"] != "ok":
         L += [f"**{f['status'].upper()}**: {f['reason']}", ""]
     L += [f"![Fig. {f['figure']}]({base}.png)", "",
