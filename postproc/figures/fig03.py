@@ -102,9 +102,10 @@ def make(runs, out_base: str, t=None, max_contacts: int = 1500) -> dict:
                  fontsize=9)
     for a in (ax.xaxis, ax.yaxis):
         a.set_major_locator(MaxNLocator(3, integer=True))
-    cb = fig.colorbar(sc, cax=fig.add_axes([0.6, 0.25, 0.015, 0.5]))
+    cb = fig.colorbar(sc, cax=fig.add_axes([0.57, 0.25, 0.015, 0.5]))
+    cb.formatter.set_powerlimits((-2, 3))
     cb.set_label(r"$|v|$ (m/s)")
-    a2 = fig.add_axes([0.76, 0.12, 0.22, 0.74])
+    a2 = fig.add_axes([0.79, 0.14, 0.19, 0.72])
     pf = tab[tab.kind == "p_f"]
     if len(pf):
         a2.plot(pf["value"], pf["z"] / d, "-", color="C0")

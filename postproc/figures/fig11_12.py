@@ -15,6 +15,7 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
+from matplotlib.ticker import MaxNLocator
 
 from .. import model
 from ._common import analyse, as_run, colours, long_table, save, slice_profiles
@@ -75,6 +76,7 @@ def make11(runs, out_base: str) -> dict:
     for ax in axes:
         ax.grid(alpha=0.3)
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
+        ax.xaxis.set_major_locator(MaxNLocator(5))
     axes[0].legend(loc="upper left", title=r"creep average, $0 < t \leq t_{trig}$")
     fig.tight_layout()
     return save(fig, out_base, pd.concat(rows, ignore_index=True))
@@ -111,6 +113,7 @@ def make12(runs, out_base: str) -> dict:
     axes[1].plot([], [], "k--", lw=0.8, label="bed (top slice)")
     for ax in axes:
         ax.grid(alpha=0.3)
+        ax.xaxis.set_major_locator(MaxNLocator(5))
     axes[0].legend(loc="upper left", fontsize=7)
     axes[1].legend(loc="best", fontsize=7)
     fig.tight_layout()

@@ -63,6 +63,14 @@ def test_fitted_constants_recover_the_synthetic_truth(built):
     assert c["nu_transition"]["value"] == pytest.approx(0.58)
     assert c["eps_zx_trig_mean"]["value"] > 0
     assert c["s"]["value"] is not None and c["theta_r_deg"]["value"] is not None
+    # dense runs creep so that <R> follows Eq. 42 with s = 0.5, theta_r = 20 deg
+    # (synthetic.EQ42_TRUTH); mu*(24), mu*(28) from 2-point Eq. 28 lines: no error bar
+    assert abs(c["s"]["value"] - 0.5) < 0.1, c["s"]
+    assert abs(c["theta_r_deg"]["value"] - 20.0) < 2.0, c["theta_r_deg"]
+    f21 = os.path.join(built["tree"], "results", "quick", "figures", "fig21.csv")
+    import pandas as pd
+    t21 = pd.read_csv(f21)
+    assert abs(t21["s"].iloc[0] - 0.5) < 0.1 and abs(t21["theta_r_deg"].iloc[0] - 20.0) < 2.0
 
 
 def test_second_call_has_nothing_to_do(built):

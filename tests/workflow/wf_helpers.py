@@ -63,7 +63,8 @@ def config_of(name):
 
 def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
     """Beds (+ removal curve) and synthetic run folders (raw schema) of every run of
-    `config`, with mtimes beds < runs, as if the prepare and run rules had run."""
+    `config`, with mtimes beds < runs, as if the prepare and run rules had run. Dense
+    beds creep at the rate that makes <R> follow Eq. 42 with synthetic.EQ42_TRUTH."""
     import wfutil
     from postproc import synthetic
     prof = config["profile"]
@@ -87,7 +88,11 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
             d = os.path.join(tree, wfutil.run_dir(prof, b, n, th))
             meta = synthetic.base_meta(nu_0=float(n), theta_deg=float(th), L=L, H=H, backend=b,
                                        kappa=2.0e4, wall_time_s=1.0)
-            synthetic.make_run(d, meta, t_end=t_end, dt=dt, seed=k, noise_v=1e-5)
+            hist = None
+            if float(n) > synthetic.EQ42_TRUTH["nu_star"]:   # <R> follows Eq. 42 (known s, theta_r)
+                g = synthetic.gdot_for_R(meta, synthetic.R_truth(float(th), float(n)), t_end, dt)
+                hist = (lambda t, nu0=float(n), g=g: synthetic.creep_history(t, nu0, gdot_creep=g))
+            synthetic.make_run(d, meta, t_end=t_end, dt=dt, seed=k, noise_v=1e-5, history=hist)
             paths_run += [os.path.join(d, f) for f in wfutil.RUN_FILES]
     t0 = 1.7e9
     for p in paths_bed:
