@@ -1,60 +1,85 @@
 """Build-and-load path of the LIGGGHTS fix: a plain input script using `fix lbm/fluid`
-runs in liggghts-lbm, the fix acts on the atoms, and Debian's own liggghts does not
-know the style (so the style really comes from our build)."""
+runs in liggghts-lbm, Debian's own liggghts does not know the style (so the style really
+comes from our build), bad keywords stop with an error naming the keyword, and more than
+one MPI rank stops at start."""
 import re
+import shutil
 import subprocess
-from pathlib import Path
 
-BIN = Path(__file__).resolve().parents[2] / "build" / "bin" / "liggghts-lbm"
+import pytest
 
 INPUT = """
 atom_style granular
 atom_modify map array sort 0 0.0
-boundary p p p
+boundary p p f
 newton off
 communicate single vel yes
 units si
-region box block 0 0.01 0 0.01 0 0.01 units box
+region box block 0 0.002 0 0.002 0 0.003 units box
 create_box 1 box
-neighbor 0.0005 bin
-create_atoms 1 single 0.005 0.005 0.005 units box
-set atom 1 diameter 0.001 density 2500
+neighbor 0.0001 bin
+create_atoms 1 single 0.001 0.001 0.0015 units box
+set atom 1 diameter 0.0008 density 2600
 fix integr all nve/sphere
+fix grav all gravity 9.81 vector 0 0 -1
 fix fl all lbm/fluid {fixargs}
-thermo_style custom step f_fl[1]
+thermo_style custom step f_fl[3] f_fl[7] f_fl[11]
 thermo 100
 timestep 1e-5
-run 1000
-variable x equal x[1]
-print "XPOS ${{x}}"
+run 200
+variable vz equal vz[1]
+print "VZ ${{vz}}"
 """
+GOOD = "dx 1e-4 zBottom 0 zTop 0.003 rho 1000 eta 0.025"
 
 
-def run(exe, text, tmp_path):
-    (tmp_path / "in.test").write_text(text)
-    return subprocess.run([str(exe), "-in", "in.test"], cwd=tmp_path, capture_output=True, text=True, errors="replace",
-                          timeout=120)
-
-
-def test_fix_style_runs_and_acts(tmp_path):
-    fx = 1e-6
-    p = run(BIN, INPUT.format(fixargs=f"force {fx} 0 0"), tmp_path)
+def test_fix_runs_and_buoyancy_acts(run_liggghts):
+    """Buoyancy only (fluid at rest for the first steps): the grain starts to fall with
+    (1 - rho_f/rho_s) g, and the fix did fluid steps every `substeps`."""
+    p = run_liggghts(INPUT.format(fixargs=GOOD + " substeps 4"))
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-2000:]
-    x = float(re.search(r"^XPOS (\S+)", p.stdout, re.M).group(1))
-    m = 2500 * 3.141592653589793 / 6 * 1e-9
-    n, dt = 1000, 1e-5
-    # velocity-Verlet from rest under a constant force: x_n - x_0 = F dt^2 n^2 / (2 m)
-    expect = fx * dt * dt * n * n / 2 / m
-    assert abs((x - 0.005) - expect) <= 1e-6 * expect, (x - 0.005, expect)
+    rows = re.findall(r"^\s+200\s+(\S+)\s+(\S+)\s+(\S+)", p.stdout, re.M)
+    fz, nfluid, sub = map(float, rows[-1])
+    assert sub == 4 and nfluid == 1 + 200 / 4
+    assert fz > 0          # the fluid resists the fall
+    vz = float(re.search(r"^VZ (\S+)", p.stdout, re.M).group(1))
+    free = -(1 - 1000 / 2600) * 9.81 * 200 * 1e-5
+    assert free < vz < 0   # falling, slower than the buoyant free fall
 
 
-def test_unknown_keyword_is_named(tmp_path):
-    p = run(BIN, INPUT.format(fixargs="force 1e-6 0 0 velocity 3"), tmp_path)
+def test_unknown_keyword_is_named(run_liggghts):
+    p = run_liggghts(INPUT.format(fixargs=GOOD + " velocity 3"))
     out = p.stdout + p.stderr
     assert p.returncode != 0 or "ERROR" in out
     assert "unknown keyword 'velocity'" in out
 
 
-def test_debian_liggghts_lacks_the_style(tmp_path):
-    p = run("/usr/bin/liggghts", INPUT.format(fixargs="force 1e-6 0 0"), tmp_path)
+@pytest.mark.parametrize("args,msg", [
+    ("dx -1 zTop 0.003", "keyword 'dx' = -1 must be in (0, inf)"),
+    ("dx 1e-4 zTop 0.003 eta abc", "keyword 'eta' needs a number, got 'abc'"),
+    ("dx 1e-4", "keyword 'zTop'"),
+    ("dx 1e-4 zTop 0.003 top open", "keyword 'top' must be 'pressure', 'noslip' or 'periodic'"),
+    ("dx 1e-4 zTop 0.003 fixed nosuchgroup", "keyword 'fixed': no group 'nosuchgroup'"),
+    ("dx 1e-4 zTop 0.003 fluidAccel 0 0", "keyword 'fluidAccel' needs 3 values"),
+    ("dx 3e-4 zTop 0.003", "whole number"),                      # 0.002 / 3e-4 is not whole
+])
+def test_bad_values_are_named(run_liggghts, args, msg):
+    p = run_liggghts(INPUT.format(fixargs=args))
+    out = p.stdout + p.stderr
+    assert "ERROR" in out and msg in out, out[-2000:]
+
+
+def test_debian_liggghts_lacks_the_style(run_liggghts):
+    p = run_liggghts(INPUT.format(fixargs=GOOD), exe="/usr/bin/liggghts")
     assert "lbm/fluid" in p.stdout + p.stderr and "Invalid fix style" in p.stdout + p.stderr
+
+
+@pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")
+def test_two_ranks_stop_at_start(run_liggghts, tmp_path):
+    (tmp_path / "in.mpi").write_text(INPUT.format(fixargs=GOOD))
+    from conftest import BIN
+    p = subprocess.run(["mpirun", "--oversubscribe", "-np", "2", str(BIN), "-in", "in.mpi"], cwd=tmp_path,
+                       capture_output=True, text=True, errors="replace", timeout=120)
+    out = p.stdout + p.stderr
+    assert "runs on 1 MPI rank only (this run has 2)" in out, out[-2000:]
+    assert "Step" not in p.stdout
