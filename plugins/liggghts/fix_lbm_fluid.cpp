@@ -290,7 +290,7 @@ void FixLbmFluid::build_fluid()
 void FixLbmFluid::setup(int)
 {
   if (!fluid_) build_fluid();
-  if (profile_every_ > 0 && update->ntimestep % profile_every_ == 0 && !(restored_ && have_forces_))
+  if (profile_every_ > 0 && update->ntimestep % profile_every_ == 0 && !have_forces_)
     write_profiles();
   // first run: DEM step 0 (a fluid step, then its velocities count in the average);
   // later runs and restarts: the forces are recomputed from scratch, so re-add the held
@@ -414,7 +414,7 @@ void FixLbmFluid::write_profiles()
   FILE *fp = fopen(profile_file_.c_str(), "a");
   if (!fp) fail("keyword 'profiles': cannot open '" + profile_file_ + "' for appending");
   const lbm::LayerProfiles lp = fluid_->layer_profiles();
-  const double t = update->get_cur_time();
+  const double t = double(update->ntimestep) * update->dt;   // LIGGGHTS does not restore its clock (atime) from restart files
   for (std::size_t k = 0; k < lp.z.size(); k++)
     fprintf(fp, "%.10g %.10g %.10g %.10g %.10g %.10g %.10g\n", t, lp.z[k] + zBottom_, lp.pressure[k], lp.ux[k], lp.uy[k],
             lp.uz[k], lp.solid_fraction[k]);

@@ -1,0 +1,435 @@
+"""Immersed granular avalanche (SPEC section 5) in LIGGGHTS 3.8 with the project's LBM fluid
+(fix lbm/fluid in build/bin/liggghts-lbm). The same run as cases/yade/avalanche.py, from
+the same bed file, the same run profiles and the same command line, writing the same raw
+outputs (SPEC section 5) into --out: grains.parquet, contacts.parquet,
+fluid_profiles.parquet and, last, run.json.
+
+    python3 cases/liggghts/avalanche.py --bed BED.parquet --profile smoke --theta 26 --out DIR
+    ... --set t_end=0.05 --set kn=2e4     override parameters of the profile
+    ... --resume                          continue from the last checkpoint in DIR
+
+Run inside the runtime (containers/run). Parameters: cases/yade/run_profiles/<profile>.yaml
+(shared with YADE), overridden by --set key=value.
+
+How: the bed becomes a LIGGGHTS data file (DIR/work/bed.data: type 1 mobile, type 2 the
+fixed base grains, tag = bed id + 1); the script writes the input script and runs
+liggghts-lbm in SEGMENTS of about checkpoint_wall_s wall seconds. Each segment ends with
+write_restart (the fix writes the fluid state beside it), then DIR/checkpoint/state.json
+is written atomically: that is the commit point (a resumed run restarts from the last
+committed segment and drops the samples written after it, so it repeats the uninterrupted
+run; restart continuation is exact: tests/plugins/test_liggghts_restart.py). Samples:
+dump custom (grains), compute pair/gran/local + dump local (contacts) and the fix's
+`profiles` (fluid), one file per sample, converted at the end.
+
+Model (identical to the YADE case): contacts pair gran hooke/stiffness with kn, kt =
+kt_over_kn kn, gamman_abs = gamma_n, gammat_abs = gamma_t (absolute damping: per-contact
+values, not per material), tangential history, Coulomb friction mu_s, limitForce on (no
+tension, as YADE's ViscEl law); base-base pairs excluded (YADE does not collide two fixed
+bodies). Gravity g (sin theta, 0, -cos theta) by fix gravity; buoyancy -rho_f V g on every
+mobile grain by the fix; the fluid has no body force.
+
+Conventions of the raw output (postproc/README.md): positions unwrapped in x, y (dump xu
+yu); contact normal n from grain 1 to grain 2; fn > 0 repulsive; (fn n + ft) is the force
+of grain 1 on grain 2; branch vector l from 1 to 2, periodic-corrected. Bed frame: the flat
+floor z = 0 is the fluid's no-slip bottom; the fluid top (constant excess pressure 0) at
+z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
+"""
+import argparse
+import glob
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "cases" / "yade"))
+BIN = Path(os.environ.get("IMMERSED_LIGGGHTS", ROOT / "build" / "bin" / "liggghts-lbm"))
+
+
+def die(msg):
+    print(f"avalanche.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+# ---------------------------------------------------------------- parameters (as cases/yade/avalanche.py)
+ap = argparse.ArgumentParser(prog="avalanche.py", description=__doc__,
+                             formatter_class=argparse.RawDescriptionHelpFormatter)
+ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
+ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
+ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
+ap.add_argument("--out", required=True, help="run folder")
+ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
+ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint in --out")
+args = ap.parse_args()
+
+import yaml  # noqa: E402
+
+PROFILES = ROOT / "cases" / "yade" / "run_profiles"
+prof_file = PROFILES / f"{args.profile}.yaml"
+if not prof_file.exists():
+    die(f"--profile = '{args.profile}' is not one of {sorted(p.stem for p in PROFILES.glob('*.yaml'))}")
+P = yaml.safe_load(prof_file.read_text())
+for kv in args.set:
+    if "=" not in kv:
+        die(f"--set '{kv}' must be KEY=VALUE")
+    k, v = kv.split("=", 1)
+    if k not in P:
+        die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
+    new = yaml.safe_load(v)
+    if isinstance(P[k], bool):
+        new = str(new).lower() in ("1", "true", "yes", "on")
+    elif isinstance(P[k], (int, float)):
+        try:
+            new = float(new)
+        except (TypeError, ValueError):
+            die(f"--set {k}={v}: {k} must be a number")
+        if isinstance(P[k], int) and new.is_integer():
+            new = int(new)
+    P[k] = new
+
+RANGES = {  # parameter: (low, high, inclusive low) -- physical ranges, SI (as the YADE case)
+    "d_over_dx": (1, 100, False), "lattice_velocity": (0, math.inf, False), "H_f_extra_d": (0, 1000, False),
+    "rho_f": (0, math.inf, False), "eta": (0, math.inf, False), "rho_s": (0, math.inf, False),
+    "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False), "gamma_n": (0, math.inf, True),
+    "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
+    "sample_grains": (0, math.inf, False), "sample_fluid": (0, math.inf, False),
+    "sample_contacts": (0, math.inf, False), "checkpoint_wall_s": (0, math.inf, False),
+    "progress_wall_s": (0, math.inf, False), "threads": (1, 1024, True)}
+for k, (lo, hi, incl) in RANGES.items():
+    v = P[k]
+    if not (isinstance(v, (int, float)) and (v >= lo if incl else v > lo) and v <= hi):
+        die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
+if P["collision"] not in ("TRT", "BGK"):
+    die(f"collision = {P['collision']} must be TRT or BGK")
+if not 0 <= args.theta < 45:
+    die(f"--theta = {args.theta} must be in [0, 45) degrees")
+if not BIN.exists():
+    die(f"no LIGGGHTS driver at {BIN} (build it: make build-inside)")
+
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import bedio  # noqa: E402
+
+if not (Path(args.bed).exists() or Path(str(Path(args.bed).with_suffix("")) + ".json").exists()):
+    die(f"--bed: no such bed file '{args.bed}' (prepare it with cases/yade/prepare.py)")
+try:
+    bed, meta = bedio.read_bed(args.bed)
+except (ValueError, FileNotFoundError, KeyError) as e:
+    die(f"--bed '{args.bed}': {e}")
+if not 0 < meta["nu_0"] <= 0.7405:
+    die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
+mob, fix = bed[~bed.fixed], bed[bed.fixed]
+if (mob.z < 0).any():
+    i = mob.index[np.argmin(mob.z.to_numpy())]
+    die(f"grain {int(bed.id[i])} overlaps the base by more than its radius (centre z = {bed.z[i]:.3g} m < 0)")
+if len(fix) and len(mob):
+    dd = mob[["x", "y", "z"]].to_numpy()[:, None, :] - fix[["x", "y", "z"]].to_numpy()[None, :, :]
+    for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
+        dd[..., a] -= L * np.round(dd[..., a] / L)
+    dist = np.linalg.norm(dd, axis=2)
+    bad = np.argwhere(dist < fix.r.to_numpy()[None, :])
+    if len(bad):
+        m_, f_ = bad[0]
+        die(f"grain {int(mob.id.iloc[m_])} overlaps base grain {int(fix.id.iloc[f_])} by more than a radius "
+            f"(centre distance {dist[m_, f_]:.3g} m < {fix.r.iloc[f_]:.3g} m)")
+
+d_mean = meta["d_mean"]
+dx = d_mean / P["d_over_dx"]
+H_top = meta["z_base"] + meta["H_s"] + P["H_f_extra_d"] * d_mean
+nz = int(math.ceil(H_top / dx - 1e-9))
+z_top = nz * dx
+th = math.radians(args.theta)
+gvec = (P["g"] * math.sin(th), 0.0, -P["g"] * math.cos(th))
+nu0 = meta["nu_0"]
+sigma_zz = nu0 * (P["rho_s"] - P["rho_f"]) * P["g"] * meta["H_s"] * math.cos(th)
+kappa = P["kn"] / (sigma_zz * d_mean) if sigma_zz > 0 else math.inf
+dt = P["dt_dem"]
+
+
+def steps_of(period):
+    """A sampling period [s] as a whole number of DEM steps, at least 1."""
+    return max(1, int(round(period / dt)))
+
+
+every_g, every_f, every_c = steps_of(P["sample_grains"]), steps_of(P["sample_fluid"]), steps_of(P["sample_contacts"])
+n_end = int(round(P["t_end"] / dt))
+
+# ---------------------------------------------------------------- lattice checks before any output
+# The fix builds the same lbm::Fluid at its setup; building it here with the module of the
+# same core (lbmcore) gives its checks (tau, whole numbers of dx, ...) before anything is written.
+substeps = max(1, int(round(dx / P["lattice_velocity"] / dt)))
+try:
+    import lbmcore
+    fp = lbmcore.FluidParams()
+    fp.Lx, fp.Ly, fp.Lz, fp.dx, fp.dt = meta["L_x"], meta["L_y"], z_top, dx, substeps * dt
+    fp.rho, fp.eta, fp.interpolated_bb, fp.quiet = P["rho_f"], P["eta"], bool(P["interpolated"]), True
+    fp.collision = getattr(lbmcore.Collision, P["collision"])
+    faces = [lbmcore.Face.periodic() for _ in range(4)] + [lbmcore.Face.no_slip(), lbmcore.Face.pressure_outlet(0.0)]
+    fp.faces = faces
+    lbmcore.Fluid(fp)   # built and dropped: only its checks matter here
+except ImportError as e:
+    die(f"the lbmcore module is missing ({e}); build the plugins (make build-inside)")
+except Exception as e:  # noqa: BLE001  (ParameterError of the core)
+    die(f"fluid: {e}")
+
+# ---------------------------------------------------------------- folders, resume state
+out = Path(args.out)
+ckpt = out / "checkpoint"
+work = out / "work"           # data file, input scripts, sample files, logs of the segments
+resume = args.resume and (ckpt / "state.json").exists()
+if args.resume and not resume:
+    print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
+if not resume:
+    for f in (ckpt, work):
+        if f.exists():
+            shutil.rmtree(f)   # a stale attempt
+out.mkdir(parents=True, exist_ok=True)
+ckpt.mkdir(exist_ok=True)
+(work / "samples").mkdir(parents=True, exist_ok=True)
+state = json.loads((ckpt / "state.json").read_text()) if resume else {"step": 0, "wall": 0.0, "segments": 0,
+                                                                         "time_fluid": 0.0, "time_coupling": 0.0,
+                                                                         "time_output": 0.0, "max_mach": 0.0}
+
+
+def sample_step(path):
+    m = re.search(r"\.(\d+)\.(dump|txt)$", path)
+    return int(m.group(1)) if m else -1
+
+
+if resume:   # samples written after the committed checkpoint belong to the lost segment
+    N = state["step"]
+    for f in glob.glob(str(work / "samples" / "*.dump")):
+        if sample_step(f) > N:
+            os.unlink(f)
+    for f in glob.glob(str(work / "samples" / "fluid.*.txt")):
+        if sample_step(f) >= N:
+            os.unlink(f)
+
+# ---------------------------------------------------------------- the bed as a data file
+if not resume:
+    lines = ["LIGGGHTS data file: bed %s (cases/liggghts/avalanche.py)" % args.bed, "",
+             f"{len(bed)} atoms", "2 atom types", "",
+             f"0 {meta['L_x']!r} xlo xhi", f"0 {meta['L_y']!r} ylo yhi",
+             f"{-d_mean!r} {z_top + 20 * d_mean!r} zlo zhi", "", "Atoms", ""]
+    for row in bed.itertuples():
+        lines.append(f"{int(row.id) + 1} {2 if row.fixed else 1} {2 * row.r!r} {P['rho_s']!r} {row.x!r} {row.y!r} {row.z!r}")
+    Path(work / "bed.data").write_text("\n".join(lines) + "\n")
+
+yn = "yes" if P["interpolated"] else "no"
+LAW = f"""
+fix m1 all property/global kn peratomtypepair 2 {P['kn']!r} {P['kn']!r} {P['kn']!r} {P['kn']!r}
+fix m2 all property/global kt peratomtypepair 2 {4 * (repr(P['kt_over_kn'] * P['kn']) + ' ')}
+fix m3 all property/global gamman_abs peratomtypepair 2 {4 * (repr(P['gamma_n']) + ' ')}
+fix m4 all property/global gammat_abs peratomtypepair 2 {4 * (repr(P['gamma_t']) + ' ')}
+fix m5 all property/global coefficientFriction peratomtypepair 2 {4 * (repr(P['mu_s']) + ' ')}
+pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on
+pair_coeff * *
+"""
+G_FMT = "%d %d " + " ".join(["%.12g"] * 10)
+C_FMT = " ".join(["%.12g"] * 12)   # compute columns are doubles (ids too)
+
+
+def input_script(n0, nsteps, last):
+    """Input of one segment: DEM steps n0 .. n0 + nsteps."""
+    if n0 == 0:
+        start = ("boundary p p f\nread_data bed.data\n")
+    else:
+        start = f"read_restart ../checkpoint/restart.{n0}\n"
+    resume_kw = f" resume ../checkpoint/fluid.{n0}.lbm" if n0 > 0 else ""
+    end = "" if last else f"write_restart ../checkpoint/restart.{n0 + nsteps}\n"
+    return f"""# generated by cases/liggghts/avalanche.py: segment from DEM step {n0}, {nsteps} steps
+units si
+atom_style granular
+atom_modify map array sort 0 0.0
+communicate single vel yes
+newton off
+{start}group mobile type 1
+group base type 2
+neighbor {0.2 * d_mean!r} bin
+neigh_modify delay 0 exclude type 2 2
+{LAW}
+timestep {dt!r}
+fix integr mobile nve/sphere
+fix grav all gravity {P['g']!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
+fix fl all lbm/fluid dx {dx!r} zBottom 0 zTop {z_top!r} rho {P['rho_f']!r} eta {P['eta']!r} &
+    latticeVelocity {P['lattice_velocity']!r} collision {P['collision']} interpolated {yn} top pressure &
+    buoyancy yes fixed base profiles {every_f} samples/fluid.{n0}.txt checkpoint ../checkpoint/fluid.*.lbm{resume_kw}
+compute cc all pair/gran/local pos id force
+dump dg all custom {every_g} samples/grains.*.dump id type xu yu z vx vy vz omegax omegay omegaz radius
+dump_modify dg sort id format "{G_FMT}"
+dump dc all local {every_c} samples/contacts.*.dump c_cc[1] c_cc[2] c_cc[3] c_cc[4] c_cc[5] c_cc[6] c_cc[7] c_cc[8] c_cc[9] c_cc[10] c_cc[11] c_cc[12]
+dump_modify dc format "{C_FMT}"
+variable tfl equal f_fl[15]
+variable tcp equal f_fl[16]
+variable mach equal f_fl[8]
+variable sub equal f_fl[11]
+variable tau equal f_fl[9]
+variable dtl equal f_fl[10]
+thermo_style custom step atoms f_fl[7] f_fl[8] cpu
+thermo {max(1, min(nsteps, every_f))}
+thermo_modify flush yes
+run {nsteps}
+{end}print "LBMSTATS ${{tfl}} ${{tcp}} ${{mach}} ${{sub}} ${{tau}} ${{dtl}}"
+"""
+
+
+def run_segment(n0, nsteps, last):
+    (work / f"in.seg{n0}").write_text(input_script(n0, nsteps, last))
+    env = dict(os.environ, OMP_NUM_THREADS=str(P["threads"]))
+    log = work / f"log.seg{n0}"
+    with open(log, "w") as fh:
+        p = subprocess.run([str(BIN), "-in", f"in.seg{n0}", "-log", "none", "-echo", "none"], cwd=work, env=env,
+                           stdout=fh, stderr=subprocess.STDOUT)
+    text = log.read_text(errors="replace")
+    err = [l for l in text.splitlines() if l.startswith("ERROR")]
+    if p.returncode != 0 or err:
+        die(f"liggghts-lbm failed in the segment from step {n0} (status {p.returncode}): "
+            + (err[0] if err else text[-500:]) + f" (log: {log})")
+    m = re.findall(r"^LBMSTATS (\S+) (\S+) (\S+) (\S+) (\S+) (\S+)$", text, re.M)[-1]
+    loop = float(re.findall(r"^Loop time of (\S+)", text, re.M)[-1])
+    outpt = re.findall(r"^Outpt\s+time \(%\) = (\S+)", text, re.M)
+    return {"time_fluid": float(m[0]), "time_coupling": float(m[1]), "max_mach": float(m[2]), "substeps": int(float(m[3])),
+            "tau": float(m[4]), "dt_LBM": float(m[5]), "loop": loop, "output": float(outpt[-1]) if outpt else 0.0,
+            "text": text}
+
+
+# ---------------------------------------------------------------- run, segment by segment
+try:
+    commit = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+except OSError:
+    commit = "unknown"
+print(f"avalanche: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains), theta = {args.theta} deg, "
+      f"profile {args.profile}, lattice {meta['L_x'] / dx:.0f} x {meta['L_y'] / dx:.0f} x {nz}, kappa {kappa:.3g}, "
+      f"{'resumed at step %d' % state['step'] if resume else 'from rest'}", flush=True)
+t_run0 = time.time()
+start_step = state["step"]
+seg_steps = max(1, min(n_end, 2000))       # first segment short: it measures the cost per step
+info = None
+while state["step"] < n_end:
+    n0 = state["step"]
+    n = min(seg_steps, n_end - n0)
+    last = n0 + n >= n_end
+    t0 = time.time()
+    info = run_segment(n0, n, last)
+    wall = time.time() - t0
+    for k in ("time_fluid", "time_coupling"):
+        state[k] += info[k]
+    state["time_output"] += info["output"]
+    state["max_mach"] = max(state["max_mach"], info["max_mach"])
+    state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])
+    state["wall"] += wall
+    state["segments"] += 1
+    state["step"] = n0 + n
+    if not last:
+        bedio.write_json(ckpt / "state.json", state)        # the commit point
+        for f in glob.glob(str(ckpt / "restart.*")) + glob.glob(str(ckpt / "fluid.*.lbm")):
+            if int(re.search(r"\.(\d+)(\.lbm)?$", f).group(1)) < state["step"]:
+                os.unlink(f)
+    seg_steps = max(1, int(P["checkpoint_wall_s"] / max(wall / n, 1e-9)))
+    done = state["step"] / n_end
+    print(f"avalanche: t = {state['step'] * dt:.4f} / {P['t_end']} s ({100 * done:.1f} %), segment {wall:.0f} s wall, "
+          f"max Mach {state['max_mach']:.3f}", flush=True)
+wall_run = time.time() - t_run0
+
+# ---------------------------------------------------------------- raw outputs
+t_conv0 = time.time()
+G_COLS = ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
+F_COLS = ["t", "z", "p_f", "ux", "uy", "uz", "solid_fraction"]
+C_COLS = ["t", "id1", "id2", "nx", "ny", "nz", "fn", "ftx", "fty", "ftz", "lx", "ly", "lz"]
+Lxy = np.array([meta["L_x"], meta["L_y"]])
+
+
+def dump_rows(path):
+    """(timestep, rows) of one dump file (custom or local)."""
+    with open(path) as fh:
+        head = [next(fh) for _ in range(9)]
+        a = np.loadtxt(fh, ndmin=2)
+    return int(head[1]), a
+
+
+gr = []
+for f in sorted(glob.glob(str(work / "samples" / "grains.*.dump")), key=sample_step):
+    step, a = dump_rows(f)
+    if len(a) == 0:
+        continue
+    t = np.full(len(a), step * dt)
+    gr.append(pd.DataFrame({"t": t, "id": a[:, 0].astype("int64") - 1, "x": a[:, 2], "y": a[:, 3], "z": a[:, 4],
+                            "vx": a[:, 5], "vy": a[:, 6], "vz": a[:, 7], "wx": a[:, 8], "wy": a[:, 9], "wz": a[:, 10],
+                            "r": a[:, 11], "fixed": a[:, 1] == 2}))
+grains = pd.concat(gr, ignore_index=True) if gr else pd.DataFrame({c: [] for c in G_COLS})
+grains = grains[G_COLS].sort_values(["t", "id"], kind="stable", ignore_index=True)
+
+cr = []
+for f in sorted(glob.glob(str(work / "samples" / "contacts.*.dump")), key=sample_step):
+    step, a = dump_rows(f)
+    if len(a) == 0:
+        continue
+    xi, xj, ti, tj, fi = a[:, 0:3], a[:, 3:6], a[:, 6].astype("int64"), a[:, 7].astype("int64"), a[:, 9:12]
+    l = xj - xi
+    l[:, :2] -= Lxy * np.round(l[:, :2] / Lxy)
+    nrm = l / np.linalg.norm(l, axis=1)[:, None]
+    f12 = -fi                                  # the force recorded is the one on atom i (grain 1), by j
+    fn = np.einsum("ij,ij->i", f12, nrm)
+    ft = f12 - fn[:, None] * nrm
+    df = pd.DataFrame({"t": step * dt, "id1": ti - 1, "id2": tj - 1, "nx": nrm[:, 0], "ny": nrm[:, 1], "nz": nrm[:, 2],
+                       "fn": fn, "ftx": ft[:, 0], "fty": ft[:, 1], "ftz": ft[:, 2], "lx": l[:, 0], "ly": l[:, 1],
+                       "lz": l[:, 2]})
+    # newton off: a pair across a periodic face is computed from both sides; keep one, id1 < id2
+    swap = df.id1 > df.id2
+    for c in ("nx", "ny", "nz", "lx", "ly", "lz", "ftx", "fty", "ftz"):
+        df.loc[swap, c] = -df.loc[swap, c]
+    df.loc[swap, ["id1", "id2"]] = df.loc[swap, ["id2", "id1"]].to_numpy()
+    df = df.drop_duplicates(["id1", "id2"], keep="first")
+    df = df[~((df.fn <= 0) & (np.hypot(np.hypot(df.ftx, df.fty), df.ftz) == 0))]
+    cr.append(df)
+contacts = pd.concat(cr, ignore_index=True) if cr else pd.DataFrame({c: [] for c in C_COLS})
+contacts = contacts[C_COLS].astype({"id1": "int64", "id2": "int64"})
+contacts = contacts.sort_values(["t", "id1", "id2"], kind="stable", ignore_index=True)
+
+fl = []
+for f in sorted(glob.glob(str(work / "samples" / "fluid.*.txt")), key=sample_step):
+    a = np.loadtxt(f, ndmin=2)
+    if len(a):
+        fl.append(pd.DataFrame(a, columns=F_COLS))
+fluid = pd.concat(fl, ignore_index=True) if fl else pd.DataFrame({c: [] for c in F_COLS})
+fluid = fluid.drop_duplicates(["t", "z"], keep="last").sort_values(["t", "z"], kind="stable", ignore_index=True)
+fluid["t"] = np.round(fluid["t"] / dt) * dt     # the fix prints %.10g
+
+bedio.write_table(out / "grains.parquet", grains)
+bedio.write_table(out / "contacts.parquet", contacts)
+bedio.write_table(out / "fluid_profiles.parquet", fluid)
+time_conv = time.time() - t_conv0
+
+ver = re.search(r"LIGGGHTS \(Version ([^)]*)\)", info["text"]) if info else None
+t_done = state["step"] * dt
+run = {
+    "status": "done", "backend": "liggghts", "profile": args.profile, "bed": str(args.bed),
+    "theta_deg": args.theta, "nu_0": nu0, "L_x": meta["L_x"], "L_y": meta["L_y"], "z_base": meta["z_base"],
+    "H_s": meta["H_s"], "N_mobile": meta["N_mobile"], "N_fixed": meta["N_fixed"], "d_mean": d_mean,
+    "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"], "gravity": list(gvec),
+    "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"], "kt": P["kt_over_kn"] * P["kn"],
+    "gamma_t": P["gamma_t"], "parameters": P, "t_end": t_done,
+    "derived": {"dt_DEM": dt, "dt_LBM": state.get("dt_LBM"), "substeps": state.get("substeps"), "tau": state.get("tau"),
+                "lattice": [int(round(meta["L_x"] / dx)), int(round(meta["L_y"] / dx)), nz], "dx": dx,
+                "d_over_dx": d_mean / dx, "z_top_fluid": z_top, "kappa": kappa, "sigma_zz_base": sigma_zz,
+                "max_mach_seen": state["max_mach"]},
+    "versions": {"liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit,
+                 "git_commit": commit},
+    "wall_time_s": state["wall"] + time_conv,
+    "wall_split_s": {"total": state["wall"] + time_conv, "fluid": state["time_fluid"],
+                     "coupling": state["time_coupling"], "output": state["time_output"] + time_conv,
+                     "dem": state["wall"] - state["time_fluid"] - state["time_coupling"] - state["time_output"],
+                     "note": "all segments (a resumed run counts the committed ones too); dem includes the "
+                             "start of each segment (read restart, rebuild the lattice)"},
+    "wall_per_simulated_s": wall_run / max(t_done - start_step * dt, 1e-300),
+    "resumed": bool(resume), "segments": state["segments"],
+}
+bedio.write_json(out / "run.json", run)
+print(f"avalanche: done, t = {t_done:.4f} s in {wall_run:.1f} s wall; outputs in {out}")
