@@ -5,7 +5,8 @@
 
 Calls (from the checkout root) the backend's script exactly as its contract says:
     $IMMERSED_YADE -n -x cases/yade/avalanche.py --bed BED --profile P --theta T --out DIR [--resume]
-($IMMERSED_YADE defaults to `yade`), adding --resume when DIR holds a checkpoint: any
+    $IMMERSED_PYTHON cases/liggghts/avalanche.py --bed BED --profile P --theta T --out DIR [--resume]
+($IMMERSED_YADE defaults to `yade`, $IMMERSED_PYTHON to this Python), adding --resume when DIR holds a checkpoint: any
 entry whose name starts with "checkpoint" (a file, or a non-empty folder). After the
 script returns 0 it checks that the four schema files exist and that run.json says
 "status": "done"; otherwise it exits non-zero (snakemake then deletes the declared
@@ -42,6 +43,11 @@ def backend_argv(backend: str, bed: str, profile: str, theta: str, out: str, res
         exe = shlex.split(os.environ.get("IMMERSED_YADE", "yade"))
         argv = exe + ["-n", "-x", "cases/yade/avalanche.py", "--bed", bed, "--profile", profile,
                       "--theta", str(theta), "--out", out]
+        return argv + (["--resume"] if resume else [])
+    if backend == "liggghts":
+        exe = shlex.split(os.environ.get("IMMERSED_PYTHON", sys.executable))
+        argv = exe + ["cases/liggghts/avalanche.py", "--bed", bed, "--profile", profile, "--theta", str(theta),
+                      "--out", out]
         return argv + (["--resume"] if resume else [])
     raise SystemExit(f"run_backend.py: error: backend {backend!r} is not implemented "
                      f"(no cases/{backend}/avalanche.py driver in the workflow)")

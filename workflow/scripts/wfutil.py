@@ -18,7 +18,7 @@ __all__ = [
 KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")
 # Backends whose avalanche run script exists (cases/<backend>/avalanche.py). A known
 # but unimplemented backend in `backends:` is a config error (see workflow/README.md).
-IMPLEMENTED_BACKENDS = ("yade",)
+IMPLEMENTED_BACKENDS = ("yade", "liggghts")
 # Files a run writes (SPEC 5); run.json is written last (status done).
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 
@@ -178,8 +178,7 @@ FIGURES = {
            "postproc figure 20 not implemented (fig18_19 with several theta)"),
     "21": ("<R> vs tan theta with Eq. 42 and its linear approximation", "all",
            "postproc figure 21 not implemented (fits.fit_R_theta + model.R_theta/R_theta_linear)"),
-    "S1": ("backend comparison (same beds, every backend)", "backends",
-           "backend comparison figure not implemented (needs a second backend: LIGGGHTS)"),
+    "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every backend (same beds)", "backends", ""),
     "S2": ("OpenFOAM cross-check", "none", "OpenFOAM cross-check not implemented (no OpenFOAM case yet)"),
     "S3": ("LBM fluid solver validation sheet", "none",
            "validation sheet not implemented (numbers exist in tests/lbm; no sheet maker yet)"),

@@ -1,0 +1,82 @@
+"""DEM-only cost per particle-step of both backends on the same bed, same law (smoke:
+kn 1e4, gamma_n 0.057, kt 0.8 kn, mu 0.4, dt 1e-6 s, theta 26 deg), no fluid, 1 thread /
+1 rank, measured back to back in one session:
+
+    containers/run python3 bench/backends_cost.py BED.parquet [NSTEPS] [REPLICATE]
+
+REPLICATE k (default 1) tiles the bed k x k times in x and y (the same packing, k^2 the
+grains), for a size where per-step overheads do not dominate. Prints one JSON line."""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "cases" / "yade"))
+import bedio  # noqa: E402
+
+bed_path, n = sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 5000
+k = int(sys.argv[3]) if len(sys.argv) > 3 else 1
+bed, meta = bedio.read_bed(bed_path)
+tmp = Path(tempfile.mkdtemp())
+if k > 1:
+    tiles = []
+    for i in range(k):
+        for j in range(k):
+            t = bed.copy()
+            t["x"] += i * meta["L_x"]
+            t["y"] += j * meta["L_y"]
+            tiles.append(t)
+    bed = pd.concat(tiles, ignore_index=True)
+    bed = pd.concat([bed[bed.fixed], bed[~bed.fixed]], ignore_index=True)
+    bed["id"] = range(len(bed))
+    meta = dict(meta, L_x=k * meta["L_x"], L_y=k * meta["L_y"], N_mobile=int((~bed.fixed).sum()),
+                N_fixed=int(bed.fixed.sum()))
+    bedio.write_bed(tmp, "bed_tiled", bed, meta)
+    bed_path = str(tmp / "bed_tiled.parquet")
+env = dict(os.environ, OMP_NUM_THREADS="1")
+
+y = subprocess.run(["yade", "-j", "1", "-n", "-x", str(ROOT / "bench" / "yade_dem_cost.py"), bed_path, str(n)],
+                   capture_output=True, text=True, env=env)
+ry = json.loads([l for l in y.stdout.splitlines() if l.startswith("RESULT ")][-1][7:])
+
+d = meta["d_mean"]
+lines = [f"{len(bed)} atoms", "2 atom types", f"0 {meta['L_x']!r} xlo xhi", f"0 {meta['L_y']!r} ylo yhi",
+         f"{-d!r} {meta['z_base'] + meta['H_s'] + 30 * d!r} zlo zhi", "", "Atoms", ""]
+lines += [f"{int(r.id) + 1} {2 if r.fixed else 1} {2 * r.r!r} 2600 {r.x!r} {r.y!r} {r.z!r}" for r in bed.itertuples()]
+(tmp / "bed.data").write_text("bench\n\n" + "\n".join(lines) + "\n")
+(tmp / "in.bench").write_text(f"""units si
+atom_style granular
+atom_modify map array sort 0 0.0
+communicate single vel yes
+newton off
+boundary p p f
+read_data bed.data
+group mobile type 1
+neighbor {0.2 * d!r} bin
+neigh_modify delay 0 exclude type 2 2
+fix m1 all property/global kn peratomtypepair 2 1e4 1e4 1e4 1e4
+fix m2 all property/global kt peratomtypepair 2 8e3 8e3 8e3 8e3
+fix m3 all property/global gamman_abs peratomtypepair 2 0.057 0.057 0.057 0.057
+fix m4 all property/global gammat_abs peratomtypepair 2 0 0 0 0
+fix m5 all property/global coefficientFriction peratomtypepair 2 0.4 0.4 0.4 0.4
+pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on
+pair_coeff * *
+timestep 1e-6
+fix integr mobile nve/sphere
+fix grav all gravity 9.81 vector 0.4383711467890774 0 -0.898794046299167
+thermo 100000
+run 100
+run {n}
+""")
+g = subprocess.run([str(ROOT / "build" / "bin" / "liggghts-lbm"), "-in", "in.bench", "-log", "none"], cwd=tmp,
+                   capture_output=True, text=True, env=env)
+loop = float(re.findall(r"^Loop time of (\S+)", g.stdout, re.M)[-1])
+rl = {"wall": loop, "particles": len(bed), "steps": n, "us_per_particle_step": 1e6 * loop / (n * len(bed))}
+print(json.dumps({"bed": sys.argv[1], "replicate": k, "yade": ry, "liggghts": rl,
+                  "ratio_yade_over_liggghts": ry["us_per_particle_step"] / rl["us_per_particle_step"]}))

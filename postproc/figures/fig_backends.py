@@ -1,0 +1,76 @@
+"""Fig. S1: backend comparison on the same beds. v_x^cm(t), nu(t) and p_f(z=0, t)
+overlaid for every backend (colour = bed and angle, line style = backend), trigger
+times marked; plus a summary per run (panel 'summary' of the CSV): creep-phase means of
+v_x^cm, nu and p_f0 (over [0, t_trig] when the run has a trigger, else over the whole
+run) and t_trig, with the relative difference to the first backend on the same bed."""
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+
+from ._common import analyse, as_run, colours, long_table, save
+
+STYLES = ["-", "--", ":", "-."]
+
+
+def summary(run) -> dict[str, float]:
+    """Creep-phase means (over [0, t_trig], or the whole run without a trigger) and t_trig."""
+    ts, trig = analyse(run)
+    tt = trig["t_trig"]
+    sel = ts["t"] <= tt if np.isfinite(tt) else np.ones(len(ts), bool)
+    out = {"t_trig": float(tt), "vx_cm_creep": float(ts["vx_cm"][sel].mean()), "nu_creep": float(ts["nu"][sel].mean())}
+    out["p_f0_creep"] = float(ts["p_f0"][sel].mean()) if "p_f0" in ts else np.nan
+    return out
+
+
+def compare(runs) -> pd.DataFrame:
+    """One row per run: backend, nu_0, theta, summary(), and rel_<q> = relative difference
+    to the first backend's run on the same bed and angle (NaN for that run itself)."""
+    rows = []
+    for r in runs:
+        rows.append({"backend": r.meta.get("backend", "?"), "nu_0": r.nu_0, "theta": r.theta_deg, **summary(r)})
+    df = pd.DataFrame(rows)
+    if df.empty:
+        return df
+    order = list(dict.fromkeys(df.backend))
+    for q in ("t_trig", "vx_cm_creep", "nu_creep", "p_f0_creep"):
+        ref = df[df.backend == order[0]].set_index(["nu_0", "theta"])[q]
+        base = [ref.get((n, t), np.nan) if b != order[0] else np.nan for b, n, t in zip(df.backend, df.nu_0, df.theta)]
+        df["rel_" + q] = (df[q] - np.array(base, float)) / np.abs(np.array(base, float))
+    return df
+
+
+def make(runs, out_base: str) -> dict:
+    runs = [as_run(r) for r in runs]
+    backends = list(dict.fromkeys(r.meta.get("backend", "?") for r in runs))
+    beds = sorted({(round(r.nu_0, 4), r.theta_deg) for r in runs})
+    col = dict(zip(beds, colours(len(beds))))
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
+    rows = []
+    for r in sorted(runs, key=lambda r: (r.nu_0, backends.index(r.meta.get("backend", "?")))):
+        b = r.meta.get("backend", "?")
+        ts, trig = analyse(r)
+        c, ls = col[(round(r.nu_0, 4), r.theta_deg)], STYLES[backends.index(b) % len(STYLES)]
+        lab = rf"{b}, $\nu_0$ = {r.nu_0:.3f}, $\theta$ = {r.theta_deg:g}°"
+        s = f"{b}:nu0={r.nu_0:.3f}:th={r.theta_deg:g}"
+        for ax, key, panel, yname in ((axes[0], "vx_cm", "a", "vx_cm_m_s"), (axes[1], "nu", "b", "nu"),
+                                      (axes[2], "p_f0", "c", "p_f0_Pa")):
+            if key not in ts:
+                continue
+            ax.plot(ts["t"], ts[key], color=c, ls=ls, label=lab)
+            rows.append(long_table(panel, s, ts["t"], ts[key], "t_s", yname))
+            if np.isfinite(trig["t_trig"]):
+                ax.axvline(trig["t_trig"], color=c, ls=ls, lw=0.7)
+    cmp = compare(runs)
+    for _, row in cmp.iterrows():
+        s = f"{row.backend}:nu0={row.nu_0:.3f}:th={row.theta:g}"
+        for q in [c for c in cmp.columns if c not in ("backend", "nu_0", "theta")]:
+            rows.append(long_table("summary", s, [0.0], [row[q]], "-", q))
+    for ax, yl in zip(axes, (r"$v_x^{cm}$ (m/s)", r"$\nu$ (-)", r"$p_f(z=0)$ (Pa)")):
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(yl)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    return save(fig, out_base, pd.concat(rows, ignore_index=True))
