@@ -6,7 +6,11 @@ import re
 import shutil
 import subprocess
 
+from pathlib import Path
+
 import pytest
+
+BIN = Path(__file__).resolve().parents[2] / "build" / "bin" / "liggghts-lbm"
 
 INPUT = """
 atom_style granular
@@ -77,7 +81,6 @@ def test_debian_liggghts_lacks_the_style(run_liggghts):
 @pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")
 def test_two_ranks_stop_at_start(run_liggghts, tmp_path):
     (tmp_path / "in.mpi").write_text(INPUT.format(fixargs=GOOD))
-    from conftest import BIN
     p = subprocess.run(["mpirun", "--oversubscribe", "-np", "2", str(BIN), "-in", "in.mpi"], cwd=tmp_path,
                        capture_output=True, text=True, errors="replace", timeout=120)
     out = p.stdout + p.stderr
