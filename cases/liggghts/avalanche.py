@@ -68,45 +68,9 @@ ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=
 ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint in --out")
 args = ap.parse_args()
 
-import yaml  # noqa: E402
+import runparams  # noqa: E402  (cases/yade/runparams.py: profile + --set + ranges, shared)
 
-PROFILES = ROOT / "cases" / "yade" / "run_profiles"
-prof_file = PROFILES / f"{args.profile}.yaml"
-if not prof_file.exists():
-    die(f"--profile = '{args.profile}' is not one of {sorted(p.stem for p in PROFILES.glob('*.yaml'))}")
-P = yaml.safe_load(prof_file.read_text())
-for kv in args.set:
-    if "=" not in kv:
-        die(f"--set '{kv}' must be KEY=VALUE")
-    k, v = kv.split("=", 1)
-    if k not in P:
-        die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
-    new = yaml.safe_load(v)
-    if isinstance(P[k], bool):
-        new = str(new).lower() in ("1", "true", "yes", "on")
-    elif isinstance(P[k], (int, float)):
-        try:
-            new = float(new)
-        except (TypeError, ValueError):
-            die(f"--set {k}={v}: {k} must be a number")
-        if isinstance(P[k], int) and new.is_integer():
-            new = int(new)
-    P[k] = new
-
-RANGES = {  # parameter: (low, high, inclusive low) -- physical ranges, SI (as the YADE case)
-    "d_over_dx": (1, 100, False), "lattice_velocity": (0, math.inf, False), "H_f_extra_d": (0, 1000, False),
-    "rho_f": (0, math.inf, False), "eta": (0, math.inf, False), "rho_s": (0, math.inf, False),
-    "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False), "gamma_n": (0, math.inf, True),
-    "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
-    "sample_grains": (0, math.inf, False), "sample_fluid": (0, math.inf, False),
-    "sample_contacts": (0, math.inf, False), "checkpoint_wall_s": (0, math.inf, False),
-    "progress_wall_s": (0, math.inf, False), "threads": (1, 1024, True)}
-for k, (lo, hi, incl) in RANGES.items():
-    v = P[k]
-    if not (isinstance(v, (int, float)) and (v >= lo if incl else v > lo) and v <= hi):
-        die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
-if P["collision"] not in ("TRT", "BGK"):
-    die(f"collision = {P['collision']} must be TRT or BGK")
+P = runparams.load(args.profile, args.set, die)
 if not 0 <= args.theta < 45:
     die(f"--theta = {args.theta} must be in [0, 45) degrees")
 if not BIN.exists():
@@ -116,28 +80,9 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import bedio  # noqa: E402
 
-if not (Path(args.bed).exists() or Path(str(Path(args.bed).with_suffix("")) + ".json").exists()):
-    die(f"--bed: no such bed file '{args.bed}' (prepare it with cases/yade/prepare.py)")
-try:
-    bed, meta = bedio.read_bed(args.bed)
-except (ValueError, FileNotFoundError, KeyError) as e:
-    die(f"--bed '{args.bed}': {e}")
-if not 0 < meta["nu_0"] <= 0.7405:
-    die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
-mob, fix = bed[~bed.fixed], bed[bed.fixed]
-if (mob.z < 0).any():
-    i = mob.index[np.argmin(mob.z.to_numpy())]
-    die(f"grain {int(bed.id[i])} overlaps the base by more than its radius (centre z = {bed.z[i]:.3g} m < 0)")
-if len(fix) and len(mob):
-    dd = mob[["x", "y", "z"]].to_numpy()[:, None, :] - fix[["x", "y", "z"]].to_numpy()[None, :, :]
-    for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
-        dd[..., a] -= L * np.round(dd[..., a] / L)
-    dist = np.linalg.norm(dd, axis=2)
-    bad = np.argwhere(dist < fix.r.to_numpy()[None, :])
-    if len(bad):
-        m_, f_ = bad[0]
-        die(f"grain {int(mob.id.iloc[m_])} overlaps base grain {int(fix.id.iloc[f_])} by more than a radius "
-            f"(centre distance {dist[m_, f_]:.3g} m < {fix.r.iloc[f_]:.3g} m)")
+import demscene  # noqa: E402  (bed checks shared with the YADE case)
+
+bed, meta = demscene.load_bed(args.bed, die)
 
 d_mean = meta["d_mean"]
 dx = d_mean / P["d_over_dx"]
@@ -235,6 +180,38 @@ G_FMT = "%d %d " + " ".join(["%.12g"] * 10)
 C_FMT = " ".join(["%.12g"] * 12)   # compute columns are doubles (ids too)
 
 
+def relax_block(n0):
+    """First segment only: the bed brought to rest under this contact law and the buoyant
+    weight, untilted, without fluid (as cases/yade/demscene.py relax does in YADE): viscous
+    damping with a time m_mean / b = 1000 dt until the mean grain speed < 1e-6 m/s
+    (checked every 1000 steps, at most 200000 steps); then every velocity zeroed and the
+    clock reset to step 0 (LIGGGHTS 3.8 has no `set omega`: angular velocities, held by
+    the contacts, are not zeroed)."""
+    if n0 != 0:
+        return ""
+    m_mean = float(np.mean(P["rho_s"] * 4.0 / 3.0 * math.pi * bed.r[~bed.fixed].to_numpy() ** 3))
+    n_mob = int((~bed.fixed).sum())
+    ke_stop = 0.5 * n_mob * m_mean * 1e-12
+    geff = P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"]
+    return f"""fix relaxg all gravity {geff!r} vector 0 0 -1
+fix relaxv mobile viscous {m_mean / (1000 * dt)!r}
+variable relaxke equal ke
+variable relaxi loop 200
+label relaxloop
+run 1000
+if "${{relaxke}} < {ke_stop!r}" then "jump SELF relaxdone"
+next relaxi
+jump SELF relaxloop
+label relaxdone
+variable relaxstep equal step
+print "RELAXED step ${{relaxstep}} ke ${{relaxke}}"
+unfix relaxv
+unfix relaxg
+velocity mobile set 0 0 0
+reset_timestep 0
+"""
+
+
 def input_script(n0, nsteps, last):
     """Input of one segment: DEM steps n0 .. n0 + nsteps."""
     if n0 == 0:
@@ -256,7 +233,7 @@ neigh_modify delay 0 exclude type 2 2
 {LAW}
 timestep {dt!r}
 fix integr mobile nve/sphere
-fix grav all gravity {P['g']!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
+{relax_block(n0)}fix grav all gravity {P['g']!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
 fix fl all lbm/fluid dx {dx!r} zBottom 0 zTop {z_top!r} rho {P['rho_f']!r} eta {P['eta']!r} &
     latticeVelocity {P['lattice_velocity']!r} collision {P['collision']} interpolated {yn} top pressure &
     buoyancy yes fixed base profiles {every_f} samples/fluid.{n0}.txt checkpoint ../checkpoint/fluid.*.lbm{resume_kw}
@@ -322,6 +299,9 @@ while state["step"] < n_end:
     for k in ("time_fluid", "time_coupling"):
         state[k] += info[k]
     state["time_output"] += info["output"]
+    rel = re.findall(r"^RELAXED step (\S+) ke (\S+)$", info["text"], re.M)
+    if rel:
+        state["relax"] = {"steps": int(float(rel[-1][0])), "kinetic_energy_J": float(rel[-1][1])}
     state["max_mach"] = max(state["max_mach"], info["max_mach"])
     state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])
     state["wall"] += wall
@@ -419,7 +399,9 @@ run = {
     "derived": {"dt_DEM": dt, "dt_LBM": state.get("dt_LBM"), "substeps": state.get("substeps"), "tau": state.get("tau"),
                 "lattice": [int(round(meta["L_x"] / dx)), int(round(meta["L_y"] / dx)), nz], "dx": dx,
                 "d_over_dx": d_mean / dx, "z_top_fluid": z_top, "kappa": kappa, "sigma_zz_base": sigma_zz,
-                "max_mach_seen": state["max_mach"]},
+                "max_mach_seen": state["max_mach"],
+                "pre_relaxation": {**state.get("relax", {}), "note": "dry, untilted, buoyant weight, run contact law, "
+                                   "viscous damping (relax_block); then velocities zeroed and t = 0"}},
     "versions": {"liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit,
                  "git_commit": commit},
     "wall_time_s": state["wall"] + time_conv,
