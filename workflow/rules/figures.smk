@@ -10,6 +10,8 @@ def figure_inputs(wc):
     out = []
     for b, n, t in wfutil.figure_runs(config, wc.fig):
         out += run_inputs(b, n, t)
+    if wc.fig == "21" and config["repose"]["enabled"]:   # measured theta_r (dry tilting tests)
+        out += [f"results/{wc.profile}/repose/nu{wfutil.nu_tag(v)}/repose.json" for v in config["repose"]["nu0"]]
     return out
 
 

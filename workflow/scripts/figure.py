@@ -3,6 +3,7 @@ a labelled placeholder (placeholder.py). With figure_errors = placeholder a figu
 that postproc cannot make from these runs (e.g. a fit with too few runs in the smoke
 grid) is also a labelled placeholder (status "error", the exception in the log and in
 the .json); with figure_errors = fail the job fails."""
+import json
 import os
 import sys
 import traceback
@@ -30,6 +31,9 @@ if key in PP:
             PP[key](str(smk.input[0]), out_base)
         elif fig == "04":
             PP[key](runs[0], runs[1], out_base)
+        elif fig == "21":   # theta_r of the dry tilting tests when the workflow ran them (as model_fit)
+            rep = [json.load(open(p))["theta_r_deg"] for p in map(str, smk.input) if p.endswith("repose.json")]
+            PP[key](runs, out_base, theta_r_deg=sum(rep) / len(rep) if rep else None)
         else:
             PP[key](runs, out_base)
     except Exception as e:  # noqa: BLE001
