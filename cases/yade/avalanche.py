@@ -69,16 +69,9 @@ import demscene  # noqa: E402
 
 bed, meta = demscene.load_bed(args.bed, die)
 
-d_mean = meta["d_mean"]
-dx = d_mean / P["d_over_dx"]
-H_top = meta["z_base"] + meta["H_s"] + P["H_f_extra_d"] * d_mean
-nz = int(math.ceil(H_top / dx - 1e-9))
-z_top = nz * dx
-th = math.radians(args.theta)
-gvec = (P["g"] * math.sin(th), 0.0, -P["g"] * math.cos(th))
-nu0 = meta["nu_0"]
-sigma_zz = nu0 * (P["rho_s"] - P["rho_f"]) * P["g"] * meta["H_s"] * math.cos(th)
-kappa = P["kn"] / (sigma_zz * d_mean) if sigma_zz > 0 else math.inf
+G = demscene.run_geometry(meta, P, args.theta)
+d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
+sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 
 # ---------------------------------------------------------------- scene
 from yade import O, utils  # noqa: E402

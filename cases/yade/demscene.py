@@ -102,3 +102,19 @@ def relax(g_mag, P, tol=0.01, damping=0.4, max_steps=200000, check_every=200):
     O.engines, O.dt = engines, dt
     O.resetTime()
     return steps, ub
+
+
+def run_geometry(meta, P, theta_deg):
+    """Derived numbers of an immersed run, the same for every backend: d_mean, lattice
+    spacing dx = d / d_over_dx, fluid height (z_base + H_s + H_f_extra_d d rounded up to
+    whole dx: nz, z_top), tilted gravity g (sin theta, 0, -cos theta), buoyant weight
+    stress at the base sigma_zz and stiffness level kappa = kn / (sigma_zz d) (SPEC 2)."""
+    import math
+    d = meta["d_mean"]
+    dx = d / P["d_over_dx"]
+    nz = int(math.ceil((meta["z_base"] + meta["H_s"] + P["H_f_extra_d"] * d) / dx - 1e-9))
+    th = math.radians(theta_deg)
+    sigma_zz = meta["nu_0"] * (P["rho_s"] - P["rho_f"]) * P["g"] * meta["H_s"] * math.cos(th)
+    return {"d_mean": d, "dx": dx, "nz": nz, "z_top": nz * dx, "theta_rad": th,
+            "gvec": (P["g"] * math.sin(th), 0.0, -P["g"] * math.cos(th)), "nu0": meta["nu_0"],
+            "sigma_zz": sigma_zz, "kappa": P["kn"] / (sigma_zz * d) if sigma_zz > 0 else math.inf}
