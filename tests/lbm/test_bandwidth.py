@@ -5,7 +5,7 @@ import lbmcore
 
 
 def test_bandwidth_test_runs():
-    for pattern in ("kernel", "stream"):
+    for pattern in ("kernel", "stream", "inplace"):
         gbs = lbmcore.bandwidth_test(20000, 1, 2, pattern)
         assert gbs > 0.0
     with pytest.raises(ValueError):

@@ -1,5 +1,6 @@
 """Every guard of SPEC section 3: bad value in -> exception naming the parameter/range,
-and nothing written (no file in the working directory, fluid state unchanged)."""
+and nothing written (no file in the working directory; a failed step is not counted and the
+fluid refuses to continue)."""
 import os
 
 import numpy as np
@@ -92,9 +93,19 @@ def test_mach_abort_names_node_and_step(in_tmp):
     msg = str(e.value)
     assert "Mach number" in msg and "> 0.3" in msg, msg
     assert f"at time step {steps_done + 1}" in msg and "at node (" in msg, msg
-    # the failed step wrote nothing: state, step counter as before it
+    # the failed step is not counted; the populations are updated in place (AA pattern), so the
+    # fluid is marked failed and refuses to go on, and no checkpoint of it can be written
     assert f.time_step_count() == before[2] == steps_done
-    assert np.array_equal(f.pressure_field(), before[0]) and np.array_equal(f.velocity_field(), before[1])
+    assert f.failed()
+    assert not np.array_equal(f.velocity_field(), before[1])  # the in-place state moved on
+    with pytest.raises(RuntimeError, match=f"aborted at time step {steps_done + 1} and cannot continue"):
+        f.step(1)
+    with pytest.raises(RuntimeError, match="not a valid LBM state"):
+        f.save("ckpt.bin")
+    assert f.time_step_count() == steps_done
+    f.set_equilibrium(None, None)  # a complete new state: usable again
+    assert not f.failed()
+    f.step(1)
     assert os.listdir(in_tmp) == []
 
 

@@ -65,9 +65,10 @@ PYBIND11_MODULE(lbmcore, m) {
   m.def(
       "bandwidth_test",
       [](std::size_t n_nodes, int threads, int repeats, const std::string& pattern) {
-        if (pattern != "kernel" && pattern != "stream")
-          throw ParameterError("bandwidth_test: pattern must be 'kernel' or 'stream'");
-        const BandwidthResult r = bandwidth_test(n_nodes, threads, repeats, pattern == "kernel");
+        if (pattern != "kernel" && pattern != "stream" && pattern != "inplace")
+          throw ParameterError("bandwidth_test: pattern must be 'kernel', 'stream' or 'inplace'");
+        const BandwidthResult r = pattern == "inplace" ? bandwidth_test_inplace(n_nodes, threads, repeats)
+                                                       : bandwidth_test(n_nodes, threads, repeats, pattern == "kernel");
         return r.gbps_median;
       },
       py::arg("n_nodes"), py::arg("threads") = 0, py::arg("repeats") = 5, py::arg("pattern") = "kernel",
@@ -75,7 +76,8 @@ PYBIND11_MODULE(lbmcore, m) {
       "Kernel-shaped bandwidth test (19 SoA arrays read, 19 written, n_nodes doubles each, first-touch with the "
       "timing loop's static schedule): median GB/s counting 456 B per node (read + write + write-allocate). "
       "pattern='kernel': all 19 arrays per node (38 concurrent streams, the pull kernel's order); "
-      "'stream': array by array in blocks of 1024 nodes. threads <= 0: OpenMP default.");
+      "'stream': array by array in blocks of 1024 nodes; 'inplace': ONE block of 19 arrays read and rewritten "
+      "per node (the AA kernel's traffic), GB/s counting 304 B per node. threads <= 0: OpenMP default.");
 
   py::enum_<FaceType>(m, "FaceType")
       .value("Periodic", FaceType::Periodic)
@@ -185,6 +187,8 @@ PYBIND11_MODULE(lbmcore, m) {
       .def_property_readonly("n_spheres", &Fluid::n_spheres)
       .def("n_links", &Fluid::n_links)
       .def("step", &Fluid::step, py::arg("n") = 1, py::call_guard<py::gil_scoped_release>())
+      .def("failed", &Fluid::failed, "True after a step aborted (the in-place state is that of the failed step; load() or set_equilibrium() to go on)")
+      .def("aa_swapped", &Fluid::aa_swapped, "AA layout of the populations: True = the next step is a streaming step")
       .def("time_step_count", &Fluid::time_step_count)
       .def_property_readonly("time", &Fluid::time)
       .def("forces", [](const Fluid& f) { return per_sphere(f.forces()); }, "(n,3) [N] from the last step")

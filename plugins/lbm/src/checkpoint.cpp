@@ -92,6 +92,9 @@ std::vector<std::pair<std::string, double>> param_block(const FluidParams& p) {
 }  // namespace
 
 void Fluid::save(const std::string& path) const {
+  if (failed_step_ > 0)
+    throw CheckpointError("checkpoint: not written to " + path + ": the fluid aborted at time step " +
+                          std::to_string(failed_step_) + " and its state is not a valid LBM state");
   // payload: small state block, spheres, owner field, populations, forces
   Buf S;
   S.put(std::int64_t(step_));
@@ -112,6 +115,7 @@ void Fluid::save(const std::string& path) const {
   S.put(std::uint64_t(force_prev_lat_.size()));
   for (double v : force_prev_lat_) S.put(v);
   for (double v : torque_prev_lat_) S.put(v);
+  S.put(std::uint8_t(L_.swapped ? 1 : 0));  // version 3
   const std::uint64_t small = S.b.size();
   std::vector<Piece> pieces = {{&small, sizeof small},
                                {S.b.data(), S.b.size()},
@@ -174,9 +178,9 @@ void Fluid::load(const std::string& path) {
   std::uint32_t version, header_bytes;
   std::memcpy(&version, h0.data() + 8, 4);
   std::memcpy(&header_bytes, h0.data() + 12, 4);
-  if (version != checkpoint::kVersion)
-    throw CheckpointError("checkpoint: " + path + " has version " + std::to_string(version) + ", expected " +
-                          std::to_string(checkpoint::kVersion));
+  if (version < checkpoint::kOldestVersion || version > checkpoint::kVersion)
+    throw CheckpointError("checkpoint: " + path + " has version " + std::to_string(version) + ", this build reads " +
+                          std::to_string(checkpoint::kOldestVersion) + " .. " + std::to_string(checkpoint::kVersion));
   if (header_bytes < fixed_hdr || long(header_bytes) > fsize)
     throw CheckpointError("checkpoint: " + path + " has a corrupt header size");
   std::vector<unsigned char> hb(header_bytes - fixed_hdr);
@@ -238,6 +242,9 @@ void Fluid::load(const std::string& path) {
   std::vector<double> Fp(S.get<std::uint64_t>()), Tp(Fp.size());
   for (auto& v : Fp) v = S.get<double>();
   for (auto& v : Tp) v = S.get<double>();
+  // version 2: two-grid layout (f*_q(x) in slot q at x) == swapped AA layout up to q <-> qbar
+  const bool swapped = version >= 3 ? S.get<std::uint8_t>() != 0 : true;
+  const bool convert_v2 = version < 3;
   // ---- commit (nothing above modified the fluid)
   step_ = step;
   max_mach_ = mm;
@@ -257,10 +264,14 @@ void Fluid::load(const std::string& path) {
 #pragma omp parallel for schedule(static, kLayerChunk) if (g_.interior() >= 32768)
     for (int k = 0; k < g_.nz; ++k) {
       const std::size_t p0 = k == 0 ? 0 : std::size_t(k + 1), p1 = k == g_.nz - 1 ? std::size_t(g_.PZ) : std::size_t(k + 2);
-      for (int q = 0; q < d3q19::Q; ++q)
-        std::copy(src + q * N + p0 * layer, src + q * N + p1 * layer, dst + q * N + p0 * layer);
+      for (int q = 0; q < d3q19::Q; ++q) {
+        const int qd = convert_v2 ? d3q19::opp[q] : q;
+        std::copy(src + q * N + p0 * layer, src + q * N + p1 * layer, dst + qd * N + p0 * layer);
+      }
     }
   }
+  L_.swapped = swapped;
+  failed_step_ = 0;
   force_lat_ = std::move(F);
   torque_lat_ = std::move(T);
   force_si_ = std::move(Fs);

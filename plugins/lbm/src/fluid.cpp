@@ -53,7 +53,6 @@ Fluid::Fluid(const FluidParams& p) : p_(p) {
   validate_and_setup();
   L_.allocate(g_);
   for (int q = 0; q < d3q19::Q; ++q) std::fill(L_.A(q), L_.A(q) + g_.N, d3q19::w[q]);
-  std::copy(L_.fA.begin(), L_.fA.end(), L_.fB.begin());
   sync_owner_ghosts(L_);
   link_mask_.assign(g_.N, 0u);
   build_faces();
@@ -152,10 +151,12 @@ void Fluid::validate_and_setup() {
 void Fluid::build_faces() {
   pre_faces_.clear();
   post_faces_.clear();
-  post_faces_x_ = false;
-  for (bool& b : post_face_rows_) b = false;
+  n_periodic_ = 0;
   for (int a = 0; a < 3; ++a)
-    if (g_.periodic[a]) pre_faces_.push_back(std::make_unique<PeriodicAxis>(a));
+    if (g_.periodic[a]) {
+      pre_faces_.push_back(std::make_unique<PeriodicAxis>(a));
+      ++n_periodic_;
+    }
   for (int fidx = 0; fidx < 6; ++fidx) {
     const Face& F = p_.faces[fidx];
     const int a = fidx / 2, side = (fidx % 2) ? +1 : -1;
@@ -167,8 +168,6 @@ void Fluid::build_faces() {
     }
     if (F.type == FaceType::Pressure) {
       post_faces_.push_back(std::make_unique<PressureFace>(a, side, units_.pressure_to_lat(F.pressure), accel_lat_));
-      if (a == 0) post_faces_x_ = true;  // every row touches an x face: no fused links
-      else post_face_rows_[2 * (a - 1) + (side > 0 ? 1 : 0)] = true;
     }
   }
 }
@@ -180,10 +179,7 @@ void Fluid::build_kernel() {
   fg.ay = accel_lat_[1];
   fg.az = accel_lat_[2];
   auto make = [this](auto c, auto frc) {
-    kernel_ = [c, frc](Lattice& L, double lim, const SphereLinkRows* R) {
-      if (!R) return stream_collide(L, c, frc, lim);
-      return stream_collide(L, c, frc, lim, [R](int j, int k) { R->row_timed(j, k, omp_get_thread_num()); });
-    };
+    kernel_ = [c, frc](Lattice& L, double lim) { return stream_collide(L, c, frc, lim); };
   };
   if (p_.collision == Collision::TRT) {
     const CollisionTRT c = CollisionTRT::from_tau(tau_, p_.magic);
@@ -198,8 +194,6 @@ void Fluid::build_kernel() {
     else
       make(c, ForcingNone{});
   }
-  const char* e = std::getenv("LBM_FUSED_LINKS");
-  fuse_links_ = !(e && e[0] == '0');
 }
 
 void Fluid::set_body_accel(double ax, double ay, double az) {
@@ -220,7 +214,7 @@ std::string Fluid::startup_log() const {
   const double c = units_.lattice_speed();
   o << "lbm: D3Q19, " << (p_.collision == Collision::TRT ? "TRT" : "BGK");
   if (p_.collision == Collision::TRT) o << " (Lambda = " << p_.magic << ", omega- = " << omega_minus_ << ")";
-  o << ", Guo forcing, two-grid pull scheme, " << omp_get_max_threads() << " OpenMP threads\n";
+  o << ", Guo forcing, in-place AA streaming (one copy of the populations), " << omp_get_max_threads() << " OpenMP threads\n";
   o << "lbm: lattice " << g_.nx << " x " << g_.ny << " x " << g_.nz << " nodes = " << g_.nx * p_.dx << " x "
     << g_.ny * p_.dx << " x " << g_.nz * p_.dx << " m; dx = " << p_.dx << " m, dt = " << p_.dt
     << " s, lattice speed c = dx/dt = " << c << " m/s\n";
@@ -330,35 +324,30 @@ void Fluid::step(int nsteps) {
   using namespace d3q19;
   const double abort_u2 = std::pow(p_.mach_abort * cs, 2);
   for (int it = 0; it < nsteps; ++it) {
+    if (failed_step_ > 0)
+      throw InstabilityError("lbm: this fluid aborted at time step " + std::to_string(failed_step_) +
+                             " and cannot continue (its populations are those of the failed step); load a "
+                             "checkpoint, call set_equilibrium, or build a new Fluid");
     if (geometry_dirty_) update_geometry();
     double t0 = omp_get_wtime();
-    for (auto& fb : pre_faces_) fb->apply(L_);
+    // periodic copies first (x, y, z in the swapped AA layout, z, y, x in the natural one:
+    // boundary_periodic.hpp), then the walls
+    const int np = n_periodic_;
+    for (int a = 0; a < np; ++a) pre_faces_[L_.swapped ? a : np - 1 - a]->apply(L_);
+    for (std::size_t a = np; a < pre_faces_.size(); ++a) pre_faces_[a]->apply(L_);
     double t1 = omp_get_wtime();
-    double t2, t3, t4, bc_in_kernel = 0.0;
-    KernelStats st;
-    const bool fused = fuse_links_ && !spheres_.empty() && !post_faces_x_;
-    if (!fused) {
-      apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, force_lat_, torque_lat_, link_work_);
-      t2 = omp_get_wtime();
-      for (auto& fb : post_faces_) fb->apply(L_);
-      t3 = omp_get_wtime();
-      st = kernel_(L_, abort_u2, nullptr);
-      t4 = omp_get_wtime();
-    } else {
-      // links of the rows next to a post face (pressure) first, as the face reads them
-      SphereLinkRows R;
-      R.setup(L_, spheres_, link_mask_, p_.interpolated_bb, link_work_,
-              g_.interior() >= 32768 ? omp_get_max_threads() : 1);
-      for (int p = 0; p < 4; ++p) R.pre_row[p] = post_face_rows_[p];
-      R.apply_pre_rows();
-      t2 = omp_get_wtime();
-      for (auto& fb : post_faces_) fb->apply(L_);
-      t3 = omp_get_wtime();
-      st = kernel_(L_, abort_u2, &R);
-      t4 = omp_get_wtime();
-      R.finish(force_lat_, torque_lat_, &bc_in_kernel);
+    apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, force_lat_, torque_lat_, link_work_);
+    double t2 = omp_get_wtime();
+    for (auto& fb : post_faces_) fb->apply(L_);
+    double t3 = omp_get_wtime();
+    const KernelStats st = kernel_(L_, abort_u2);
+    L_.swapped = !L_.swapped;  // the kernel left the other AA layout
+    double t4 = omp_get_wtime();
+    if (st.n_bad > 0) {
+      // in place: the old state is gone. The step is not counted; the fluid refuses to go on.
+      failed_step_ = step_ + 1;
+      locate_and_throw(step_ + 1);
     }
-    if (st.n_bad > 0) locate_and_throw(step_ + 1);
     max_mach_ = std::sqrt(st.max_u2) / cs;
     max_mach_seen_ = std::max(max_mach_seen_, max_mach_);
     if (max_mach_ > p_.mach_warn && !warned_mach_) {
@@ -368,13 +357,12 @@ void Fluid::step(int nsteps) {
                           " (t = " + fmt((step_ + 1) * p_.dt) + " s); results lose accuracy");
       if (!p_.quiet) std::cerr << warnings_.back() << "\n";
     }
-    L_.swap();
     ++step_;
     publish_forces();
     double t5 = omp_get_wtime();
     timings_.faces += (t1 - t0) + (t3 - t2);
-    timings_.sphere_bc += (t2 - t1) + bc_in_kernel;
-    timings_.kernel += (t4 - t3) - bc_in_kernel;
+    timings_.sphere_bc += t2 - t1;
+    timings_.kernel += t4 - t3;
     timings_.guard += t5 - t4;
     timings_.steps += 1;
   }
@@ -397,8 +385,10 @@ void Fluid::publish_forces() {
 
 void Fluid::locate_and_throw(long step_number) const {
   using namespace d3q19;
-  // scan the NEW state (fB) for the first fluid node with a non-finite value or Mach > abort
+  // scan the NEW state (in place, current layout) for the first fluid node with a non-finite
+  // value or Mach > abort
   const double lim = p_.mach_abort;
+  const Slots S = L_.slots();
   for (int k = 0; k < g_.nz; ++k)
     for (int j = 0; j < g_.ny; ++j)
       for (int i = 0; i < g_.nx; ++i) {
@@ -407,7 +397,7 @@ void Fluid::locate_and_throw(long step_number) const {
         double rho = 0, m[3] = {0, 0, 0};
         bool finite = true;
         for (int q = 0; q < Q; ++q) {
-          const double v = L_.fB[q * g_.N + n];
+          const double v = L_.fA[long(n) + S.post[q]];
           finite = finite && std::isfinite(v);
           rho += v;
           m[0] += cx[q] * v;
@@ -424,22 +414,22 @@ void Fluid::locate_and_throw(long step_number) const {
                                   ") at time step " + std::to_string(step_number) + " (t = " + fmt(step_number * p_.dt) +
                                   " s)";
         if (!finite || !std::isfinite(ma))
-          throw InstabilityError("lbm: aborted: non-finite value" + where + "; state left at time step " +
-                                 std::to_string(step_));
+          throw InstabilityError("lbm: aborted: non-finite value" + where + "; step counter left at " +
+                                 std::to_string(step_) + ", the fluid cannot continue");
         if (!(ma <= lim))
           throw InstabilityError("lbm: aborted: Mach number " + fmt(ma) + " > " + fmt(lim) + where +
-                                 "; state left at time step " + std::to_string(step_));
+                                 "; step counter left at " + std::to_string(step_) + ", the fluid cannot continue");
       }
   throw InstabilityError("lbm: aborted at time step " + std::to_string(step_number) + " (unlocated instability)");
 }
 
 // ---------------------------------------------------------------- fields
-void Fluid::compute_macro(std::size_t n, double& rho, double u[3]) const {
+void Fluid::compute_macro(const Slots& S, std::size_t n, double& rho, double u[3]) const {
   using namespace d3q19;
   rho = 0;
   double m[3] = {0, 0, 0};
   for (int q = 0; q < Q; ++q) {
-    const double v = L_.fA[q * g_.N + n];
+    const double v = L_.fA[long(n) + S.post[q]];  // f*_q(n), current AA layout
     rho += v;
     m[0] += cx[q] * v;
     m[1] += cy[q] * v;
@@ -461,32 +451,35 @@ void for_each_interior(const Geometry& g, F&& f) {
 }  // namespace
 
 std::vector<double> Fluid::pressure_field() const {
+  const Slots S = L_.slots();
   std::vector<double> out(g_.interior(), 0.0);
   for_each_interior(g_, [&](std::size_t n, std::size_t o) {
     if (!L_.fluid[n]) return;
     double rho, u[3];
-    compute_macro(n, rho, u);
+    compute_macro(S, n, rho, u);
     out[o] = units_.pressure_to_si(d3q19::cs2 * (rho - 1.0));
   });
   return out;
 }
 
 std::vector<double> Fluid::density_field() const {
+  const Slots S = L_.slots();
   std::vector<double> out(g_.interior());
   for_each_interior(g_, [&](std::size_t n, std::size_t o) {
     double rho, u[3];
-    compute_macro(n, rho, u);
+    compute_macro(S, n, rho, u);
     out[o] = units_.density_to_si(rho);
   });
   return out;
 }
 
 std::vector<double> Fluid::velocity_field() const {
+  const Slots S = L_.slots();
   std::vector<double> out(3 * g_.interior(), 0.0);
   for_each_interior(g_, [&](std::size_t n, std::size_t o) {
     if (!L_.fluid[n]) return;
     double rho, u[3];
-    compute_macro(n, rho, u);
+    compute_macro(S, n, rho, u);
     for (int a = 0; a < 3; ++a) out[3 * o + a] = units_.velocity_to_si(u[a]);
   });
   return out;
@@ -499,6 +492,7 @@ std::vector<std::uint8_t> Fluid::solid_field() const {
 }
 
 LayerProfiles Fluid::layer_profiles() const {
+  const Slots S = L_.slots();
   LayerProfiles P;
   const int nz = g_.nz;
   P.z.resize(nz);
@@ -519,7 +513,7 @@ LayerProfiles Fluid::layer_profiles() const {
           continue;
         }
         double rho, u[3];
-        compute_macro(n, rho, u);
+        compute_macro(S, n, rho, u);
         sp += d3q19::cs2 * (rho - 1.0);
         for (int a = 0; a < 3; ++a) su[a] += u[a];
         ++nf;
@@ -536,6 +530,7 @@ LayerProfiles Fluid::layer_profiles() const {
 }
 
 double Fluid::total_mass() const {
+  const Slots S = L_.slots();
   double m = 0;
 #pragma omp parallel for schedule(static) reduction(+ : m) if (g_.interior() >= 32768)
   for (int k = 0; k < g_.nz; ++k)
@@ -543,12 +538,13 @@ double Fluid::total_mass() const {
       for (int i = 0; i < g_.nx; ++i) {
         const std::size_t n = g_.idx(i, j, k);
         if (!L_.fluid[n]) continue;
-        for (int q = 0; q < d3q19::Q; ++q) m += L_.fA[q * g_.N + n];
+        for (int q = 0; q < d3q19::Q; ++q) m += L_.fA[long(n) + S.post[q]];
       }
   return units_.mass_to_si(m);
 }
 
 std::array<double, 3> Fluid::total_momentum() const {
+  const Slots S = L_.slots();
   double px = 0, py = 0, pz = 0;
 #pragma omp parallel for schedule(static) reduction(+ : px, py, pz) if (g_.interior() >= 32768)
   for (int k = 0; k < g_.nz; ++k)
@@ -557,7 +553,7 @@ std::array<double, 3> Fluid::total_momentum() const {
         const std::size_t n = g_.idx(i, j, k);
         if (!L_.fluid[n]) continue;
         double rho, u[3];
-        compute_macro(n, rho, u);
+        compute_macro(S, n, rho, u);
         px += rho * u[0];
         py += rho * u[1];
         pz += rho * u[2];
@@ -566,6 +562,7 @@ std::array<double, 3> Fluid::total_momentum() const {
 }
 
 void Fluid::set_equilibrium(const double* velocity, const double* pressure) {
+  const Slots S = L_.slots();
   using namespace d3q19;
   const std::size_t NI = g_.interior();
   if (velocity)
@@ -591,8 +588,9 @@ void Fluid::set_equilibrium(const double* velocity, const double* pressure) {
           rho = 1.0;
           u[0] = u[1] = u[2] = 0.0;
         }
-        for (int q = 0; q < Q; ++q) L_.fA[q * g_.N + n] = feq(q, rho, u[0], u[1], u[2]);
+        for (int q = 0; q < Q; ++q) L_.fA[long(n) + S.post[q]] = feq(q, rho, u[0], u[1], u[2]);
       }
+  failed_step_ = 0;  // a complete new state
 }
 
 }  // namespace lbm

@@ -20,7 +20,6 @@ inline void apply_row(const SphereLinkRows::Ctx& c, int j, int k, double* __rest
   using namespace d3q19;
   constexpr int kBlock = 64;
   const Geometry& g = *c.g;
-  const std::size_t N = c.N;
   double* __restrict__ f = c.f;
   const std::size_t base = g.idx(0, j, k);
   const double pz = k + 0.5, py = j + 0.5;
@@ -41,15 +40,16 @@ inline void apply_row(const SphereLinkRows::Ctx& c, int j, int k, double* __rest
     }
     // the populations at x (direction q) are not yet in cache when the links run ahead of
     // the kernel (the kernel reads them for the rows j + c_y, k + c_z): prefetch the block
+    const Slots& SL = c.slots;
     for (int l = 0; l < nl; ++l) {
       const int q = lq[l];
-      const std::size_t x = base + li[l];
-      __builtin_prefetch(f + q * N + x);
+      const long x = long(base) + li[l];
+      __builtin_prefetch(f + x + SL.post[q]);
       if (c.interpolated) {
-        __builtin_prefetch(f + opp[q] * N + x);
-        __builtin_prefetch(f + q * N + x - g.off[q]);
+        __builtin_prefetch(f + x + SL.post[opp[q]]);
+        __builtin_prefetch(f + x - g.off[q] + SL.post[q]);
       }
-      __builtin_prefetch(f + opp[q] * N + x + g.off[q], 1);
+      __builtin_prefetch(f + x + SL.pull[opp[q]], 1);
     }
     int cur_i = -1, cur_s = -1;  // (node, sphere) of the cached relative position
     const Sphere* Sp = c.sph;
@@ -91,13 +91,13 @@ inline void apply_row(const SphereLinkRows::Ctx& c, int j, int k, double* __rest
         uw[2] = S.v[2] + S.w[0] * rel[1] - S.w[1] * rel[0];
       }
       const double cu = c3[0] * uw[0] + c3[1] * uw[1] + c3[2] * uw[2];
-      const double fq = f[q * N + x];
+      const double fq = f[long(x) + SL.post[q]];  // f*_q(x)
       const double fbb = fq - 6.0 * w[q] * cu;  // half-way bounce-back (bounce_back_incoming)
       double fin = fbb;
       if (c.interpolated) {
         // BFL (interpolated_bounce_back.hpp, same expressions), evaluated without branches
-        const double fqb = f[qb * N + x];      // f*_qbar(x)
-        const double fxm = f[q * N + x - oq];  // f*_q(x - c_q) (a valid slot; used if fluid)
+        const double fqb = f[long(x) + SL.post[qb]];      // f*_qbar(x)
+        const double fxm = f[long(x) - oq + SL.post[q]];  // f*_q(x - c_q) (a valid slot; used if fluid)
         const double i2q = 0.5 / qf;
         const double hi = i2q * (fq - 6.0 * w[q] * cu) + (2.0 * qf - 1.0) * i2q * fqb;
         const double lo = 2.0 * qf * fq + (1.0 - 2.0 * qf) * fxm - 6.0 * w[q] * cu;
@@ -105,7 +105,7 @@ inline void apply_row(const SphereLinkRows::Ctx& c, int j, int k, double* __rest
         const double flo = low_ok ? lo : fbb;
         fin = qf >= 0.5 ? hi : flo;
       }
-      f[qb * N + x + oq] = fin;  // slot pulled by x along qbar
+      f[long(x) + SL.pull[qb]] = fin;  // slot pulled by x along qbar
       // momentum exchange (momentum_exchange.hpp), force on the sphere
       const double sm = fq + fin, df = fq - fin;
       const double fx = c3[0] * sm - uw[0] * df, fy = c3[1] * sm - uw[1] * df, fz = c3[2] * sm - uw[2] * df;
@@ -133,6 +133,7 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   c.g = &g;
   c.N = g.N;
   c.interpolated = interpolated;
+  c.slots = L.slots();
   for (int a = 0; a < 3; ++a) {
     c.per[a] = g.periodic[a];
     c.Ln[a] = g.n(a);

@@ -22,4 +22,10 @@ BandwidthResult bandwidth_test(std::size_t n_nodes, int threads, int repeats, bo
 
 constexpr double kBytesPerNodeUpdate = 456.0;  // 19 x 8 x (read + write + write-allocate)
 
+// In-place variant shaped like the AA kernel: ONE SoA block of 19 arrays, each repeat reads
+// and rewrites all 19 arrays per node (38 streams on 19 arrays, no write-allocate: the lines
+// are in cache when written). Counted per node: 19*8 read + 19*8 written = 304 bytes.
+BandwidthResult bandwidth_test_inplace(std::size_t n_nodes, int threads, int repeats);
+constexpr double kBytesPerNodeInPlace = 304.0;
+
 }  // namespace lbm

@@ -23,12 +23,13 @@ class MovingWallFace final : public FaceBoundary {
   void apply(Lattice& L) const override {
     const Geometry& g = L.g;
     double* f = L.fA.data();
+    const Slots S = L.slots();
     const int nq = int(in_.size());
     for_face_layer(g, axis_, side_, [&](int i, int j, int k) {
-      const std::size_t x = g.idx(i, j, k);
+      const long x = long(g.idx(i, j, k));
       for (int m = 0; m < nq; ++m) {
         const int q = in_[m];
-        f[q * g.N + x - g.off[q]] = f[d3q19::opp[q] * g.N + x] + term_[m];
+        f[x + S.pull[q]] = f[x + S.post[d3q19::opp[q]]] + term_[m];
       }
     });
   }

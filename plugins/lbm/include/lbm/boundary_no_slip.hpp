@@ -1,5 +1,6 @@
 // No-slip wall on a box face, half-way bounce-back: the wall lies on the face of the box,
-// half a spacing beyond the last node layer. f_q(x, t+1) = f*_qbar(x, t).
+// half a spacing beyond the last node layer. f_q(x, t+1) = f*_qbar(x, t), i.e.
+// pull(x, q) <- post(x, qbar) (AA layouts: lattice.hpp).
 #pragma once
 #include <vector>
 
@@ -16,9 +17,10 @@ class NoSlipFace final : public FaceBoundary {
   void apply(Lattice& L) const override {
     const Geometry& g = L.g;
     double* f = L.fA.data();
+    const Slots S = L.slots();
     for_face_layer(g, axis_, side_, [&](int i, int j, int k) {
-      const std::size_t x = g.idx(i, j, k);
-      for (int q : in_) f[q * g.N + x - g.off[q]] = f[d3q19::opp[q] * g.N + x];
+      const long x = long(g.idx(i, j, k));
+      for (int q : in_) f[x + S.pull[q]] = f[x + S.post[d3q19::opp[q]]];
     });
   }
 

@@ -7,7 +7,8 @@
 // (c_q . n < 0) are
 //   f_q = f_qbar + 6 w_q c_q.j + sum_t c_qt N_t,   N_t = j_t/3 - 1/2 sum_{c.n=0} f c_t,
 // with rho = rho0 + p/cs^2, j_t = rho u_t - F_t/2 = -F_t/2 (u_t = 0, Guo shift) and the
-// normal j_n from mass conservation. They are written into the ghost slots x - c_q.
+// normal j_n from mass conservation. Known and unknown ones are read from / written into the
+// pull slots of x (AA layouts: lattice.hpp).
 #pragma once
 #include <vector>
 
@@ -32,24 +33,25 @@ class PressureFace final : public FaceBoundary {
     using namespace d3q19;
     const Geometry& g = L.g;
     double* f = L.fA.data();
+    const Slots S = L.slots();
     const int a = axis_, t1 = (a + 1) % 3, t2 = (a + 2) % 3;
     const double rho = rho_w_;
     double j[3];
     j[t1] = -0.5 * rho * a_[t1];
     j[t2] = -0.5 * rho * a_[t2];
     for_face_layer(g, axis_, side_, [&](int i, int jj, int k) {
-      const std::size_t x = g.idx(i, jj, k);
+      const long x = long(g.idx(i, jj, k));
       double s0 = 0.0, sout = 0.0, m1 = 0.0, m2 = 0.0;
       double fk[Q];
       for (int q : tang_) {
-        const double v = f[q * g.N + x - g.off[q]];
+        const double v = f[x + S.pull[q]];
         fk[q] = v;
         s0 += v;
         m1 += c(q, t1) * v;
         m2 += c(q, t2) * v;
       }
       for (int q : out_) {
-        const double v = f[q * g.N + x - g.off[q]];
+        const double v = f[x + S.pull[q]];
         fk[q] = v;
         sout += v;
       }
@@ -62,7 +64,7 @@ class PressureFace final : public FaceBoundary {
       for (int q : in_) {
         const double cj = cx[q] * jl[0] + cy[q] * jl[1] + cz[q] * jl[2];
         const double v = fk[opp[q]] + 6.0 * w[q] * cj + c(q, t1) * N1 + c(q, t2) * N2;
-        f[q * g.N + x - g.off[q]] = v;
+        f[x + S.pull[q]] = v;
       }
     });
   }

@@ -3,7 +3,10 @@
 //           u64 payload_bytes, u64 payload_hash (FNV-1a on 64-bit words), then the
 //           parameter block (doubles/ints that must match the loading Fluid)
 //   payload: step count, max Mach seen, spheres, owner field, populations fA (padded grid),
-//            last forces and torques.
+//            last forces and torques; version 3 adds the AA layout flag (u8 swapped) at the
+//            end of the small block.
+// Version 2 files (two-grid pull scheme: f*_q(x) in slot q at x) are still read: they are
+// converted to the swapped AA layout (slot qbar at x), which continues the run identically.
 // Written to "<path>.tmp" then renamed over <path> (a killed run never leaves a file that
 // looks complete). load() checks magic, version, sizes, parameters and hash before it
 // touches the state of the Fluid.
@@ -13,6 +16,7 @@
 namespace lbm {
 namespace checkpoint {
 constexpr char kMagic[8] = {'L', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
-constexpr std::uint32_t kVersion = 2;  // 2: published forces and previous-step sums
+constexpr std::uint32_t kVersion = 3;  // 2: published forces and previous-step sums; 3: AA layout
+constexpr std::uint32_t kOldestVersion = 2;  // oldest version load() reads
 }  // namespace checkpoint
 }  // namespace lbm

@@ -57,7 +57,14 @@ class Fluid {
   std::size_t n_links() const;
 
   // ---- time stepping
-  void step(int nsteps = 1);  // throws InstabilityError (Mach > mach_abort, non-finite) -> state unchanged
+  // throws InstabilityError (Mach > mach_abort, non-finite): the step counter is left as it
+  // was, but the populations (updated in place) are those of the failed step, so the fluid
+  // refuses further steps until load() or set_equilibrium().
+  void step(int nsteps = 1);
+  bool failed() const { return failed_step_ > 0; }
+  // AA layout of the populations: true = the next step is a streaming step (even step count
+  // from a fresh start). Diagnostics and tests.
+  bool aa_swapped() const { return L_.swapped; }
   long time_step_count() const { return step_; }
   double time() const { return units_.time_to_si(double(step_)); }
   // Hydrodynamic force [N] / torque about the centre [N m] on each sphere, flattened (3 per
@@ -94,7 +101,7 @@ class Fluid {
   void build_kernel();
   void update_geometry();
   void locate_and_throw(long step_number) const;
-  void compute_macro(std::size_t n, double& rho, double u[3]) const;
+  void compute_macro(const Slots& S, std::size_t n, double& rho, double u[3]) const;
 
   FluidParams p_;
   Units units_;
@@ -103,12 +110,9 @@ class Fluid {
   double tau_ = 1.0, omega_minus_ = 1.0;
   double accel_lat_[3] = {0, 0, 0};
   std::vector<std::unique_ptr<FaceBoundary>> pre_faces_, post_faces_;  // before / after sphere links
-  // bulk kernel; with a non-null SphereLinkRows the sphere links are applied row by row
-  // inside the kernel's loop (fused: no separate sweep over the populations)
-  std::function<KernelStats(Lattice&, double, const SphereLinkRows*)> kernel_;
-  bool fuse_links_ = true;
-  bool post_faces_x_ = false;          // a post face (pressure) on an x face
-  bool post_face_rows_[4] = {false, false, false, false};  // ... on y-, y+, z-, z+  // env LBM_FUSED_LINKS=0: separate link pass (benchmark comparison)
+  int n_periodic_ = 0;  // pre_faces_[0 .. n_periodic_) are the periodic axes, in x, y, z order
+  // bulk kernel (in place, AA pattern; the caller flips L_.swapped)
+  std::function<KernelStats(Lattice&, double)> kernel_;
 
   SphereSet spheres_, flagged_;  // current spheres; the spheres as flagged in the owner field
   bool geometry_dirty_ = false;
@@ -122,6 +126,7 @@ class Fluid {
   void publish_forces();  // force_si_/torque_si_ from the lattice sums (+ previous step)
 
   long step_ = 0;
+  long failed_step_ = 0;  // > 0: a step aborted (in place: the state is that of the failed step)
   double max_mach_ = 0, max_mach_seen_ = 0;
   bool warned_mach_ = false;
   std::vector<std::string> warnings_;

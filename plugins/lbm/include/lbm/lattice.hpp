@@ -1,5 +1,22 @@
 // Lattice storage: structure-of-arrays populations on a box padded by one ghost layer,
-// two grids (pull scheme), solid owner and fluid mask.
+// ONE copy of the distributions streamed in place with the AA pattern (Bailey et al. 2009),
+// solid owner and fluid mask.
+//
+// AA pattern: the state alternates between two layouts (`swapped`):
+//   swapped = true  ("post-local" state, after a local step or at start): the post-collision
+//                   population f*_p(x) is stored at node x in slot pbar (opposite direction).
+//                   The next step is a STREAMING step: node x reads slot qbar at x - c_q
+//                   (= f*_q(x - c_q)), collides and writes f*_q(x) into slot q at x + c_q.
+//   swapped = false ("post-streaming" state, after a streaming step): f*_p(x) is stored at
+//                   node x + c_p in slot p. The next step is a LOCAL step: node x reads slot q
+//                   at x, collides and writes f*_q(x) into slot qbar at x.
+// In both steps every node reads and writes the same 19 slots, so the update is in place and
+// race free. The boundary operators see the state through two index maps (Slots):
+//   post(x, p): where f*_p(x) is stored (read by bounce-back, links, fields, refill);
+//   pull(x, q): the slot the next step reads as the population arriving at x along c_q
+//               (written for the links that cross a ghost or solid node y = x - c_q).
+// Both are x + a per-direction constant. With the two-grid pull scheme these were
+// post(x,p) = (x, p) and pull(x,q) = (x - c_q, q).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -78,20 +95,35 @@ struct Geometry {
 // kernel and by the first touch of the population arrays (same pages, same thread)
 constexpr int kLayerChunk = 4;
 
+// Index maps of one layout of the AA state (see the top of this file): element offsets
+// relative to the padded node index x.
+struct Slots {
+  long post[d3q19::Q] = {};  // f*_p(x) is at f[x + post[p]]
+  long pull[d3q19::Q] = {};  // the population x receives along c_q is read from f[x + pull[q]]
+  Slots() = default;
+  Slots(const Geometry& g, bool swapped) {
+    using namespace d3q19;
+    const long N = long(g.N);
+    for (int q = 0; q < Q; ++q) {
+      post[q] = swapped ? opp[q] * N : q * N + g.off[q];
+      pull[q] = swapped ? opp[q] * N - g.off[q] : q * N;
+    }
+  }
+};
+
 struct Lattice {
   Geometry g;
-  dvector fA, fB;                 // populations, index q*N + n; fA = current post-collision state
+  dvector fA;                       // populations, index q*N + n, in the layout given by `swapped`
+  bool swapped = true;              // AA layout of fA (see above); true = next step streams
   std::vector<std::int32_t> owner;  // padded: sphere id owning a solid node, -1 = fluid
   std::vector<std::uint8_t> fluid;  // padded: 1 = fluid node (kernel mask), 0 = solid
 
   void allocate(const Geometry& geom) {
     g = geom;
     fA = dvector();
-    fB = dvector();
     fA.resize(d3q19::Q * g.N);  // uninitialised (see AlignedAllocator::construct)
-    fB.resize(d3q19::Q * g.N);
-    first_touch(fA.data(), d3q19::w);
-    first_touch(fB.data(), d3q19::w);
+    first_touch(fA.data(), d3q19::w);  // w_q = w_qbar: the rest state in either layout
+    swapped = true;
     owner.assign(g.N, -1);
     fluid.assign(g.N, 1);
   }
@@ -108,7 +140,13 @@ struct Lattice {
   }
   double* A(int q) { return fA.data() + std::size_t(q) * g.N; }
   const double* A(int q) const { return fA.data() + std::size_t(q) * g.N; }
-  void swap() { fA.swap(fB); }
+  Slots slots() const { return Slots(g, swapped); }
+  // f*_p(x) of the current state
+  double post(std::size_t x, int p) const { return fA[std::size_t(long(x) + slots_post(p))]; }
+  long slots_post(int p) const {
+    const long N = long(g.N);
+    return swapped ? d3q19::opp[p] * N : p * N + g.off[p];
+  }
 };
 
 }  // namespace lbm

@@ -25,6 +25,7 @@ struct SphereLinkRows {
     const Geometry* g = nullptr;
     std::size_t N = 0;
     bool interpolated = false;
+    Slots slots;  // AA layout of the populations at the time of setup
     bool per[3] = {false, false, false};
     double Ln[3] = {1, 1, 1}, iLn[3] = {1, 1, 1}, hL[3] = {0.5, 0.5, 0.5};
   } c;
