@@ -1,4 +1,5 @@
-"""Checkpoint: 2N steps == N steps + save + load (new Fluid) + N steps, bitwise."""
+"""Checkpoint: 2N steps == N steps + save + load (new Fluid) + N steps, bitwise, with the
+split after an even and after an odd number of steps (the two AA layouts of the populations)."""
 import os
 
 import numpy as np
@@ -37,8 +38,8 @@ def state(f):
             f.time_step_count(), f.max_mach_seen())
 
 
-def test_restart_is_bitwise_identical(tmp_path):
-    N = 60
+@pytest.mark.parametrize("N", [60, 61])
+def test_restart_is_bitwise_identical(tmp_path, N):
     a = make()
     advance(a, 2 * N)
     ref = state(a)
@@ -51,6 +52,7 @@ def test_restart_is_bitwise_identical(tmp_path):
     c = make()
     c.load(path)
     assert c.time_step_count() == N
+    assert c.aa_swapped() == b.aa_swapped() == (N % 2 == 0)  # the layout is restored
     assert np.array_equal(c.forces(), b.forces())
     advance(c, N)
     got = state(c)
