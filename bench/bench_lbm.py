@@ -1,16 +1,22 @@
 #!/usr/bin/env python3
-"""LBM core benchmark: MLUPS of the bulk kernel and of the full step with ~1000 moving
-spheres, next to a bandwidth test shaped like the kernel run in the same process
-(lbmcore.bandwidth_test: C++/OpenMP, 19 SoA arrays read + 19 written, the size of the
-padded lattice, first-touch with the timed loop's static schedule).
+"""LBM core benchmark (issue 8), everything for one thread count measured in ONE process,
+interleaved repeat by repeat (the host is shared and noisy: only same-process ratios count):
 
-  bandwidth      = 456 B per node / time per node (19*8 read + 19*8 written + 19*8 write-allocate)
-  roofline MLUPS = bandwidth / 456 B  (= the node rate of the kernel-shaped copy itself)
+  * kernel-shaped bandwidth test (lbmcore.bandwidth_test, C++/OpenMP): 19 SoA arrays read and
+    19 written per node, two blocks of the padded lattice size; GB/s counting 456 B per node
+    (read + write + write-allocate). In-place roofline = GB/s / 304 B (19 x 8 read + 19 x 8
+    written: AA pattern, one copy of the populations). Also the in-place copy itself
+    (pattern 'inplace', 304 B per node) for reference.
+  * our kernel, 60 x 60 x 350 nodes, no-slip bottom, constant-pressure top, x/y periodic:
+    fluid only, and with 1000 moving spheres (d/dx = 10, BCC, solid fraction ~0.6 in the
+    lower 70 %, positions changed every step, BFL links).
+  * lbmpy's generated D3Q19 TRT kernel (bench/lbmpy_kernel.py) on the same box, variants
+    {aa, pull} x {AVX-512, AVX} (pystencils' explicit SIMD), the best one is compared.
 
-Usage (threads via OMP_NUM_THREADS, which must be set before lbmcore is imported, so the
-script re-executes itself per thread count):
-  python bench/bench_lbm.py [--repeats 5] [--steps 20] [--threads 1,2] [--module-dir build/python]
---module-dir puts another build of lbmcore first on the path (e.g. a baseline build).
+  build/bench-venv/bin/python bench/bench_lbm.py [--repeats 5] [--steps 10] [--threads 1,2]
+      [--module-dir build/python] [--no-lbmpy] [--variants aa:avx512,aa:avx,pull:avx512,pull:avx]
+Threads via OMP_NUM_THREADS (set before lbmcore/lbmpy load), so the script runs one child
+process per thread count. Prints a markdown table; --json FILE also writes the raw numbers.
 """
 import argparse
 import json
@@ -21,12 +27,12 @@ import time
 
 import numpy as np
 
+HERE = os.path.dirname(os.path.abspath(__file__))
 NX, NY, NZ = 60, 60, 350
 DX, DT, RHO = 6.9e-5, 2.3e-5, 1000.0  # paper resolution: d/dx = 10, c = 3 m/s
 ETA = 0.025
-
-
-BYTES_PER_NODE = 456.0  # 19 x 8 B x (read + write + write-allocate)
+B_TWO_GRID = 456.0  # 19 x 8 B x (read + write + write-allocate)
+B_IN_PLACE = 304.0  # 19 x 8 B x (read + write)
 
 
 def spheres_bcc(rng):
@@ -42,116 +48,161 @@ def spheres_bcc(rng):
     return pos * DX, np.full(len(pos), 5.0 * DX)
 
 
-def run_one(threads, repeats, steps):
+def med(x):
+    return float(np.median(x))
+
+
+def run_one(threads, repeats, steps, variants):
     import lbmcore
-    p = lbmcore.FluidParams(nx=NX, ny=NY, nz=NZ, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True)
-    F = p.faces
-    F[4] = lbmcore.Face.no_slip()
-    F[5] = lbmcore.Face.pressure_outlet(0.0)
-    out = {"threads": threads}
     nodes = NX * NY * NZ
-    # --- kernel-shaped bandwidth test in the same process, same size as one padded grid
     padded = (NX + 2) * (NY + 2) * (NZ + 2)
-    gbs = lbmcore.bandwidth_test(padded, threads, max(repeats, 5), "kernel")
-    out["copy_GBps"] = gbs
-    out["roofline_MLUPS"] = gbs * 1e9 / BYTES_PER_NODE / 1e6
-    gbs_s = lbmcore.bandwidth_test(padded, threads, max(repeats, 5), "stream")
-    out["stream_GBps"] = gbs_s
-    out["roofline_stream_MLUPS"] = gbs_s * 1e9 / BYTES_PER_NODE / 1e6
-    # --- fluid only, periodic box
-    pf = lbmcore.FluidParams(nx=NX, ny=NY, nz=NZ, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True)
-    f = lbmcore.Fluid(pf)
-    f.step(3)
-    ts = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        f.step(steps)
-        ts.append(time.perf_counter() - t0)
-    out["fluid_MLUPS"] = nodes * steps / float(np.median(ts)) / 1e6
-    out["fluid_MLUPS_best"] = nodes * steps / float(np.min(ts)) / 1e6
-    del f
-    # --- 1000 moving spheres (positions change every step), BFL on, bottom wall, open top
-    p.interpolated_bb = True
-    p.faces = F
-    f = lbmcore.Fluid(p)
+
+    def fluid(interpolated=True):
+        p = lbmcore.FluidParams(nx=NX, ny=NY, nz=NZ, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True,
+                                interpolated_bb=interpolated)
+        F = p.faces
+        F[4] = lbmcore.Face.no_slip()
+        F[5] = lbmcore.Face.pressure_outlet(0.0)
+        p.faces = F
+        return lbmcore.Fluid(p)
+
+    f0 = fluid()
+    f0.step(2)
+    fs = fluid()
     rng = np.random.default_rng(0)
     pos, r = spheres_bcc(rng)
-    vel = rng.normal(0, 0.01, pos.shape)  # m/s, 0.0077 dx/step displacement scale
+    vel = rng.normal(0, 0.01, pos.shape)  # m/s: 0.0077 dx per step displacement scale
     om = rng.normal(0, 10.0, pos.shape)
-    f.set_spheres(pos, r, vel=vel, omega=om)
-    f.step(2)
-    out["n_spheres"] = len(r)
-    out["solid_fraction_lower70"] = float(f.solid_field()[:, :, : int(0.7 * NZ)].mean())
-    out["n_links"] = f.n_links()
-    ts, shares, phases = [], [], []
-    for _ in range(repeats):
-        f.reset_timings()
+    fs.set_spheres(pos, r, vel=vel, omega=om)
+    fs.step(2)
+    state = {"pos": pos}
+    lb = {}
+    lb_err = {}
+    if variants:
+        sys.path.insert(0, HERE)
+        try:
+            import lbmpy_kernel
+            for v in variants:
+                pat, simd = v.split(":")
+                try:
+                    st = lbmpy_kernel.build(NX, NY, NZ, f0.tau, 3.0 / 16.0, pat, simd)
+                    st()
+                    st()
+                    lb[v] = st
+                except Exception as e:  # report precisely, go on
+                    lb_err[v] = f"{type(e).__name__}: {str(e)[:200]}"
+        except ImportError as e:
+            lb_err["import"] = f"lbmpy not importable: {e}"
+    T = {k: [] for k in ("bw", "bw_inplace", "fluid", "spheres")}
+    T.update({"lbmpy " + v: [] for v in lb})
+    phases = []
+    for rep in range(repeats):
+        T["bw"].append(lbmcore.bandwidth_test(padded, threads, 3, "kernel"))
+        T["bw_inplace"].append(lbmcore.bandwidth_test(padded, threads, 3, "inplace"))
         t0 = time.perf_counter()
-        for s in range(steps):
-            pos = pos + vel * DT
-            f.set_spheres(pos, r, vel=vel, omega=om)
-            f.step(1)
-        ts.append(time.perf_counter() - t0)
-        tm = f.timings()
-        total = tm["flagging"] + tm["links"] + tm["faces"] + tm["sphere_bc"] + tm["kernel"] + tm["guard"]
-        shares.append((tm["flagging"] + tm["links"] + tm["sphere_bc"]) / total)
+        f0.step(steps)
+        T["fluid"].append(time.perf_counter() - t0)
+        for v, st in lb.items():
+            T["lbmpy " + v].append(lbmpy_kernel.time_steps(st, steps))
+        fs.reset_timings()
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            state["pos"] = state["pos"] + vel * DT
+            fs.set_spheres(state["pos"], r, vel=vel, omega=om)
+            fs.step(1)
+        T["spheres"].append(time.perf_counter() - t0)
+        tm = fs.timings()
         phases.append({k: 1e3 * tm[k] / steps for k in ("flagging", "links", "sphere_bc", "kernel", "faces", "guard")})
-    out["spheres_MLUPS"] = nodes * steps / float(np.median(ts)) / 1e6
-    out["spheres_MLUPS_best"] = nodes * steps / float(np.min(ts)) / 1e6
-    out["moving_boundary_share_min"] = float(np.min(shares))
-    out["moving_boundary_share"] = float(np.median(shares))
-    out["ms_per_step"] = {k: float(np.median([ph[k] for ph in phases])) for k in phases[0]}
-    out["bed_kernel_MLUPS"] = nodes / (out["ms_per_step"]["kernel"] * 1e-3) / 1e6
-    out["kernel_vs_roofline"] = out["fluid_MLUPS"] / out["roofline_MLUPS"]
-    out["kernel_vs_roofline_stream"] = out["fluid_MLUPS"] / out["roofline_stream_MLUPS"]
+    out = {"threads": threads, "repeats": repeats, "steps": steps, "n_spheres": len(r), "n_links": fs.n_links(),
+           "solid_fraction_lower70": float(fs.solid_field()[:, :, : int(0.7 * NZ)].mean())}
+    out["GBps"] = med(T["bw"])
+    out["roofline_inplace_MLUPS"] = out["GBps"] * 1e9 / B_IN_PLACE / 1e6
+    out["roofline_twogrid_MLUPS"] = out["GBps"] * 1e9 / B_TWO_GRID / 1e6
+    out["inplace_copy_MLUPS"] = med(T["bw_inplace"]) * 1e9 / B_IN_PLACE / 1e6
+    mlups = lambda ts: nodes * steps / med(ts) / 1e6  # noqa: E731
+    out["fluid_MLUPS"] = mlups(T["fluid"])
+    out["spheres_MLUPS"] = mlups(T["spheres"])
+    out["fluid_ms"] = 1e3 * med(T["fluid"]) / steps
+    out["spheres_ms"] = 1e3 * med(T["spheres"]) / steps
+    out["spheres_over_fluid"] = out["spheres_ms"] / out["fluid_ms"]
+    out["fraction_roofline"] = out["fluid_MLUPS"] / out["roofline_inplace_MLUPS"]
+    # per-repeat ratios (same repeat, adjacent in time) are less noisy than ratios of medians
+    out["fraction_roofline_per_repeat_median"] = med(
+        [nodes * steps / tf / 1e6 / (g * 1e9 / B_IN_PLACE / 1e6) for tf, g in zip(T["fluid"], T["bw"])])
+    out["lbmpy_MLUPS"] = {v: mlups(T["lbmpy " + v]) for v in lb}
+    out["lbmpy_errors"] = lb_err
+    if lb:
+        best = max(out["lbmpy_MLUPS"], key=out["lbmpy_MLUPS"].get)
+        out["lbmpy_best"] = best
+        out["ours_over_lbmpy"] = out["fluid_MLUPS"] / out["lbmpy_MLUPS"][best]
+        out["ours_over_lbmpy_per_repeat_median"] = med([tb / tf for tf, tb in zip(T["fluid"], T["lbmpy " + best])])
+    out["ms_per_step_spheres"] = {k: med([ph[k] for ph in phases]) for k in phases[0]}
     return out
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--steps", type=int, default=10)
     ap.add_argument("--threads", default="1,2")
     ap.add_argument("--child", type=int, default=0)
     ap.add_argument("--module-dir", default="", help="directory holding the lbmcore module to benchmark")
+    ap.add_argument("--variants", default="aa:avx512,aa:avx,pull:avx512,pull:avx")
+    ap.add_argument("--no-lbmpy", action="store_true")
+    ap.add_argument("--json", default="")
     a = ap.parse_args()
+    if a.repeats < 3:
+        sys.exit("bench_lbm.py: error: --repeats = %d must be >= 3 (medians)" % a.repeats)
+    variants = [] if a.no_lbmpy else [v for v in a.variants.split(",") if v]
     if a.child:
-        print(json.dumps(run_one(a.child, a.repeats, a.steps)))
+        print(json.dumps(run_one(a.child, a.repeats, a.steps, variants)))
         return
     rows = []
     for t in [int(x) for x in a.threads.split(",")]:
         env = dict(os.environ, OMP_NUM_THREADS=str(t), OMP_PROC_BIND="close")
         if a.module_dir:
             env["PYTHONPATH"] = os.path.abspath(a.module_dir) + os.pathsep + env.get("PYTHONPATH", "")
-        res = subprocess.run([sys.executable, __file__, "--child", str(t), "--repeats", str(a.repeats),
-                              "--steps", str(a.steps)], env=env, capture_output=True, text=True, check=True)
+        cmd = [sys.executable, __file__, "--child", str(t), "--repeats", str(a.repeats), "--steps", str(a.steps),
+               "--variants", ",".join(variants) if variants else ""]
+        if a.no_lbmpy:
+            cmd.append("--no-lbmpy")
+        res = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        if res.returncode != 0:
+            sys.exit(f"bench_lbm.py: child with {t} threads failed:\n{res.stderr[-3000:]}")
         rows.append(json.loads(res.stdout.strip().splitlines()[-1]))
-    print(f"box {NX}x{NY}x{NZ}, median of {a.repeats} repeats x {a.steps} steps"
-          + (f", module from {a.module_dir}" if a.module_dir else ""))
-    print("bandwidth: kernel order (19 arrays per node, 38 streams) / stream order (array by array), "
-          "GB/s counting 456 B per node; roofline MLUPS = GB/s / 456 B")
-    print("| threads | GB/s kernel order | roofline MLUPS | GB/s stream order | roofline MLUPS | fluid-only MLUPS | "
-          "kernel/roofline (kernel order / stream order) | 1000 spheres MLUPS | moving-boundary share | links |")
+    if a.json:
+        with open(a.json, "w") as fp:
+            json.dump(rows, fp, indent=1)
+    print(f"box {NX}x{NY}x{NZ} (z- no-slip, z+ pressure, x/y periodic), median of {a.repeats} repeats x "
+          f"{a.steps} steps, one process per thread count, measurements interleaved"
+          + (f", lbmcore from {a.module_dir}" if a.module_dir else ""))
+    print("GB/s: kernel-shaped test, 19 arrays read + 19 written, 456 B/node; in-place roofline = GB/s / 304 B")
+    print("| threads | GB/s | roofline 304 B MLUPS | in-place copy MLUPS | ours fluid-only MLUPS | of roofline "
+          "(median / per-repeat) | ours 1000 spheres MLUPS | step time spheres / fluid-only | lbmpy best MLUPS "
+          "| ours / lbmpy (median / per-repeat) |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
-        print(f"| {r['threads']} | {r['copy_GBps']:.1f} | {r['roofline_MLUPS']:.1f} | {r['stream_GBps']:.1f} | "
-              f"{r['roofline_stream_MLUPS']:.1f} | {r['fluid_MLUPS']:.1f} | {100 * r['kernel_vs_roofline']:.0f} % / "
-              f"{100 * r['kernel_vs_roofline_stream']:.0f} % | {r['spheres_MLUPS']:.1f} | "
-              f"{100 * r['moving_boundary_share']:.0f} % | {r['n_links']} |")
-    print("best repeat (min time; the host is shared, medians are noisy):")
-    print("| threads | fluid-only MLUPS | 1000 spheres MLUPS | min moving-boundary share |")
-    print("|---|---|---|---|")
+        lbs = f"{r['lbmpy_MLUPS'][r['lbmpy_best']]:.1f} ({r['lbmpy_best']})" if "lbmpy_best" in r else "n/a"
+        rat = (f"{r['ours_over_lbmpy']:.2f} / {r['ours_over_lbmpy_per_repeat_median']:.2f}"
+               if "lbmpy_best" in r else "n/a")
+        print(f"| {r['threads']} | {r['GBps']:.1f} | {r['roofline_inplace_MLUPS']:.1f} | {r['inplace_copy_MLUPS']:.1f} | "
+              f"{r['fluid_MLUPS']:.1f} | {100 * r['fraction_roofline']:.0f} % / "
+              f"{100 * r['fraction_roofline_per_repeat_median']:.0f} % | {r['spheres_MLUPS']:.1f} | "
+              f"{r['spheres_over_fluid']:.2f} | {lbs} | {rat} |")
+    print("lbmpy variants (MLUPS, median):")
     for r in rows:
-        print(f"| {r['threads']} | {r['fluid_MLUPS_best']:.1f} | {r['spheres_MLUPS_best']:.1f} | "
-              f"{100 * r['moving_boundary_share_min']:.0f} % |")
+        print(f"  {r['threads']} threads: " + ", ".join(f"{k} {v:.1f}" for k, v in r["lbmpy_MLUPS"].items())
+              + ("; errors: " + "; ".join(f"{k}: {v}" for k, v in r["lbmpy_errors"].items()) if r["lbmpy_errors"] else ""))
     print("ms per step with 1000 spheres (median):")
-    print("| threads | flagging | links | sphere BC | kernel | faces | guard |")
-    print("|---|---|---|---|---|---|---|")
+    print("| threads | flagging | links | sphere BC | kernel | faces | guard | fluid-only step |")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
-        m = r["ms_per_step"]
+        m = r["ms_per_step_spheres"]
         print(f"| {r['threads']} | {m['flagging']:.2f} | {m['links']:.2f} | {m['sphere_bc']:.2f} | {m['kernel']:.2f} | "
-              f"{m['faces']:.2f} | {m['guard']:.2f} |")
-    print(f"solid fraction in the lower 70 %: {rows[0]['solid_fraction_lower70']:.3f}, spheres: {rows[0]['n_spheres']}")
+              f"{m['faces']:.2f} | {m['guard']:.2f} | {r['fluid_ms']:.2f} |")
+    r0 = rows[0]
+    print(f"spheres: {r0['n_spheres']}, solid fraction in the lower 70 %: {r0['solid_fraction_lower70']:.3f}, "
+          f"links: {r0['n_links']}")
 
 
 if __name__ == "__main__":

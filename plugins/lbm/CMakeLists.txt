@@ -1,5 +1,6 @@
 # LBM fluid core: static library lbm_core (no DEM dependency) and the Python module lbmcore.
 option(LBM_NATIVE "Compile lbm_core with -march=native (not portable)" OFF)
+set(LBM_MARCH "x86-64-v2" CACHE STRING "-march for lbm_core when LBM_NATIVE is OFF (x86-64-v2: SSE4.2; x86-64-v3: AVX2+FMA; x86-64-v4: AVX-512)")
 
 add_library(lbm_core STATIC
   src/fluid.cpp
@@ -16,7 +17,7 @@ target_link_libraries(lbm_core PUBLIC OpenMP::OpenMP_CXX)
 if(LBM_NATIVE)
   target_compile_options(lbm_core PRIVATE -O3 -march=native)
 else()
-  target_compile_options(lbm_core PRIVATE -O3 -march=x86-64-v2)
+  target_compile_options(lbm_core PRIVATE -O3 -march=${LBM_MARCH})
 endif()
 target_compile_options(lbm_core PRIVATE -Wall -Wextra)
 

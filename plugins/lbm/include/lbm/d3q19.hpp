@@ -4,6 +4,10 @@
 #include <type_traits>
 #include <utility>
 
+// always inlined: the kernel's inner loop vectorises only if the whole collision is inlined
+// (an out-of-line call per node made the bulk kernel run scalar)
+#define LBM_INLINE inline __attribute__((always_inline))
+
 namespace lbm {
 namespace d3q19 {
 
@@ -20,23 +24,34 @@ constexpr double cs = 0.57735026918962576451;
 
 // Compile-time helpers so that products with the (0, +-1) velocity components are never
 // evaluated (without -ffast-math the compiler may not drop 0*x itself).
-template <int c>
-inline double cmul(double v) {
-  if constexpr (c == 0) return -0.0;  // x + (-0.0) == x exactly, folded by the compiler
+// T is double or a GCC vector of doubles (the bulk kernel evaluates several nodes at once).
+template <class T>
+LBM_INLINE T splat(double x) {
+  if constexpr (std::is_same_v<T, double>) {
+    return x;
+  } else {
+    T r;
+    for (int l = 0; l < int(sizeof(T) / sizeof(double)); ++l) r[l] = x;
+    return r;
+  }
+}
+template <int c, class T>
+LBM_INLINE T cmul(T v) {
+  if constexpr (c == 0) return splat<T>(-0.0);  // x + (-0.0) == x exactly, folded by the compiler
   else if constexpr (c == 1) return v;
   else return -v;
 }
-template <int q>
-inline double cdot(double x, double y, double z) {
+template <int q, class T>
+LBM_INLINE T cdot(T x, T y, T z) {
   return cmul<cx[q]>(x) + cmul<cy[q]>(y) + cmul<cz[q]>(z);
 }
 template <class F, int... I>
-inline void static_for_impl(F&& f, std::integer_sequence<int, I...>) {
+LBM_INLINE void static_for_impl(F&& f, std::integer_sequence<int, I...>) {
   (f(std::integral_constant<int, I>{}), ...);
 }
 // Calls f(std::integral_constant<int, q>) for q = 0 .. N-1 (compile-time unrolled).
 template <int N, class F>
-inline void static_for(F&& f) {
+LBM_INLINE void static_for(F&& f) {
   static_for_impl(std::forward<F>(f), std::make_integer_sequence<int, N>{});
 }
 

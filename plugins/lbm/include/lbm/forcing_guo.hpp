@@ -5,18 +5,23 @@
 // (1 - omega+/2) on its even and (1 - omega-/2) on its odd part (TRT).
 // The force density is F = rho_local * a, a = body acceleration in lattice units.
 #pragma once
+#include "lbm/d3q19.hpp"
 
 namespace lbm {
 
 struct ForcingNone {
   static constexpr bool enabled = false;
-  inline void force(double /*rho*/, double& Fx, double& Fy, double& Fz) const { Fx = Fy = Fz = 0.0; }
+  template <class T>
+  LBM_INLINE void force(T /*rho*/, T& Fx, T& Fy, T& Fz) const {
+    Fx = Fy = Fz = d3q19::splat<T>(0.0);
+  }
 };
 
 struct ForcingGuo {
   static constexpr bool enabled = true;
   double ax = 0.0, ay = 0.0, az = 0.0;  // lattice acceleration
-  inline void force(double rho, double& Fx, double& Fy, double& Fz) const {
+  template <class T>
+  LBM_INLINE void force(T rho, T& Fx, T& Fy, T& Fz) const {
     Fx = rho * ax;
     Fy = rho * ay;
     Fz = rho * az;

@@ -11,6 +11,7 @@
 // (which also counts non-finite values).
 #pragma once
 #include <cstdint>
+#include <type_traits>
 
 #include "lbm/d3q19.hpp"
 #include "lbm/lattice.hpp"
@@ -23,35 +24,61 @@ struct KernelStats {
 };
 
 namespace detail {
-// One row of nodes: s[q][i] is read as f_q, the result f*_q is written to d[q][i].
-template <class Coll, class Forcing>
-inline void collide_row(const double* const* s, double* const* d, const std::uint8_t* __restrict__ m, int nx,
-                        const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
+// Explicit SIMD with GCC vector extensions: VL nodes per vector, the width of the target ISA
+// (AVX-512: 8, AVX: 4, else 2 = SSE2); the arithmetic per lane is the scalar code's (same
+// collision template), the tail of a row runs the scalar instantiation.
+#if defined(__AVX512F__)
+constexpr int kVL = 8;
+#elif defined(__AVX__)
+constexpr int kVL = 4;
+#else
+constexpr int kVL = 2;
+#endif
+typedef double vd __attribute__((vector_size(8 * kVL)));
+typedef long long vl __attribute__((vector_size(8 * kVL)));
+
+template <class T>
+LBM_INLINE T load(const double* p) {
+  if constexpr (std::is_same_v<T, double>) {
+    return *p;
+  } else {
+    T v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return v;
+  }
+}
+template <class T>
+LBM_INLINE void store(double* p, T v) {
+  if constexpr (std::is_same_v<T, double>) *p = v;
+  else __builtin_memcpy(p, &v, sizeof v);
+}
+
+// nodes i .. i + lanes(T) - 1 of a row: s[q][i] is read as f_q, f*_q is written to d[q][i]
+template <class T, class Coll, class Forcing>
+LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const std::uint8_t* m, int i,
+                              const Coll& col, const Forcing& frc, double abort_u2, T& mx, long& nb) {
   using namespace d3q19;
-  double mx = maxu2;
-  long nb = nbad;
-#pragma omp simd reduction(max : mx) reduction(+ : nb)
-  for (int i = 0; i < nx; ++i) {
-    double f[Q];
-    static_for<Q>([&](auto Qc) {
-      constexpr int q = decltype(Qc)::value;
-      f[q] = s[q][i];
-    });
-    const double rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] + f[12] +
-                       f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
-    double jx = f[1] - f[2] + f[7] - f[8] + f[9] - f[10] + f[11] - f[12] + f[13] - f[14];
-    double jy = f[3] - f[4] + f[7] - f[8] - f[9] + f[10] + f[15] - f[16] + f[17] - f[18];
-    double jz = f[5] - f[6] + f[11] - f[12] - f[13] + f[14] + f[15] - f[16] - f[17] + f[18];
-    double Fx = 0.0, Fy = 0.0, Fz = 0.0;
-    if constexpr (Forcing::enabled) {
-      frc.force(rho, Fx, Fy, Fz);
-      jx += 0.5 * Fx;
-      jy += 0.5 * Fy;
-      jz += 0.5 * Fz;
-    }
-    const double ir = 1.0 / rho;
-    const double ux = jx * ir, uy = jy * ir, uz = jz * ir;
-    col.template collide<Forcing::enabled>(f, rho, ux, uy, uz, Fx, Fy, Fz);
+  T f[Q];
+  static_for<Q>([&](auto Qc) {
+    constexpr int q = decltype(Qc)::value;
+    f[q] = load<T>(s[q] + i);
+  });
+  const T rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] + f[12] +
+                f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
+  T jx = f[1] - f[2] + f[7] - f[8] + f[9] - f[10] + f[11] - f[12] + f[13] - f[14];
+  T jy = f[3] - f[4] + f[7] - f[8] - f[9] + f[10] + f[15] - f[16] + f[17] - f[18];
+  T jz = f[5] - f[6] + f[11] - f[12] - f[13] + f[14] + f[15] - f[16] - f[17] + f[18];
+  T Fx, Fy, Fz;
+  frc.force(rho, Fx, Fy, Fz);
+  if constexpr (Forcing::enabled) {
+    jx += 0.5 * Fx;
+    jy += 0.5 * Fy;
+    jz += 0.5 * Fz;
+  }
+  const T ir = 1.0 / rho;
+  const T ux = jx * ir, uy = jy * ir, uz = jz * ir;
+  col.template collide<Forcing::enabled>(f, rho, ux, uy, uz, Fx, Fy, Fz);
+  if constexpr (std::is_same_v<T, double>) {
     const bool fl = m[i] != 0;
     static_for<Q>([&](auto Qc) {
       constexpr int q = decltype(Qc)::value;
@@ -60,7 +87,38 @@ inline void collide_row(const double* const* s, double* const* d, const std::uin
     const double u2 = fl ? (ux * ux + uy * uy + uz * uz) : 0.0;
     mx = u2 > mx ? u2 : mx;
     nb += !(u2 <= abort_u2);
+  } else {
+    vl mi;
+    for (int l = 0; l < kVL; ++l) mi[l] = m[i + l];
+    const vl fl = mi != 0;  // -1 = fluid lane
+    static_for<Q>([&](auto Qc) {
+      constexpr int q = decltype(Qc)::value;
+      store<T>(d[q] + i, fl ? f[q] : splat<T>(w[q]));
+    });
+    const T u2 = fl ? T(ux * ux + uy * uy + uz * uz) : splat<T>(0.0);
+    mx = u2 > mx ? u2 : mx;
+    const vl ok = u2 <= abort_u2;  // false for NaN
+    for (int l = 0; l < kVL; ++l) nb += ok[l] == 0;
   }
+}
+
+template <class Coll, class Forcing>
+inline void collide_row(const double* const* s_in, double* const* d_in, const std::uint8_t* __restrict__ m, int nx,
+                        const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
+  using namespace d3q19;
+  const double* s[Q];
+  double* d[Q];
+  for (int q = 0; q < Q; ++q) {
+    s[q] = s_in[q];
+    d[q] = d_in[q];
+  }
+  vd mxv = splat<vd>(0.0);
+  double mx = maxu2;
+  long nb = nbad;
+  int i = 0;
+  for (; i + kVL <= nx; i += kVL) collide_nodes<vd>(s, d, m, i, col, frc, abort_u2, mxv, nb);
+  for (; i < nx; ++i) collide_nodes<double>(s, d, m, i, col, frc, abort_u2, mx, nb);
+  for (int l = 0; l < kVL; ++l) mx = mxv[l] > mx ? mxv[l] : mx;
   maxu2 = mx;
   nbad = nb;
 }
