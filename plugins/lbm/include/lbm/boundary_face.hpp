@@ -15,7 +15,7 @@ class FaceBoundary {
 // Calls fn(i, j, k) for every interior node of the layer next to face (axis, side), side = -1 or +1.
 template <class Fn>
 inline void for_face_layer(const Geometry& g, int axis, int side, Fn&& fn) {
-  const int t1 = (axis + 1) % 3, t2 = (axis + 2) % 3;
+  const int t1 = axis == 0 ? 1 : 0, t2 = axis == 2 ? 1 : 2;  // t1: smaller stride (inner loop)
   const int n1 = g.n(t1), n2 = g.n(t2);
   const int b = side < 0 ? 0 : g.n(axis) - 1;
 #pragma omp parallel for schedule(static) if (n1 * n2 >= 4096)

@@ -29,7 +29,8 @@ class PeriodicAxis final : public FaceBoundary {
   int axis() const { return axis_; }
   void apply(Lattice& L) const override {
     const Geometry& g = L.g;
-    const int a = axis_, t1 = (a + 1) % 3, t2 = (a + 2) % 3;
+    // tangential axes: t1 the one with the smaller stride (inner loop, contiguous for y/z faces)
+    const int a = axis_, t1 = a == 0 ? 1 : 0, t2 = a == 2 ? 1 : 2;
     const int n = g.n(a), n1 = g.n(t1), n2 = g.n(t2);
     double* f = L.fA.data();
     const bool sw = L.swapped;
