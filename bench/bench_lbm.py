@@ -99,9 +99,12 @@ def run_one(threads, repeats, steps, variants):
     for rep in range(repeats):
         T["bw"].append(lbmcore.bandwidth_test(padded, threads, 3, "kernel"))
         T["bw_inplace"].append(lbmcore.bandwidth_test(padded, threads, 3, "inplace"))
+        f0.reset_timings()
         t0 = time.perf_counter()
         f0.step(steps)
         T["fluid"].append(time.perf_counter() - t0)
+        T.setdefault("fluid_kernel", []).append(f0.timings()["kernel"])
+        T.setdefault("fluid_faces", []).append(f0.timings()["faces"])
         for v, st in lb.items():
             T["lbmpy " + v].append(lbmpy_kernel.time_steps(st, steps))
         fs.reset_timings()
@@ -121,6 +124,8 @@ def run_one(threads, repeats, steps, variants):
     out["inplace_copy_MLUPS"] = med(T["bw_inplace"]) * 1e9 / B_IN_PLACE / 1e6
     mlups = lambda ts: nodes * steps / med(ts) / 1e6  # noqa: E731
     out["fluid_MLUPS"] = mlups(T["fluid"])
+    out["fluid_kernel_only_MLUPS"] = mlups(T["fluid_kernel"])  # bulk kernel alone (no face copies)
+    out["fluid_faces_ms"] = 1e3 * med(T["fluid_faces"]) / steps
     out["spheres_MLUPS"] = mlups(T["spheres"])
     out["fluid_ms"] = 1e3 * med(T["fluid"]) / steps
     out["spheres_ms"] = 1e3 * med(T["spheres"]) / steps
@@ -136,6 +141,8 @@ def run_one(threads, repeats, steps, variants):
         out["lbmpy_best"] = best
         out["ours_over_lbmpy"] = out["fluid_MLUPS"] / out["lbmpy_MLUPS"][best]
         out["ours_over_lbmpy_per_repeat_median"] = med([tb / tf for tf, tb in zip(T["fluid"], T["lbmpy " + best])])
+        out["kernel_only_over_lbmpy_per_repeat_median"] = med(
+            [tb / tf for tf, tb in zip(T["fluid_kernel"], T["lbmpy " + best])])
     out["ms_per_step_spheres"] = {k: med([ph[k] for ph in phases]) for k in phases[0]}
     return out
 
@@ -189,6 +196,12 @@ def main():
               f"{r['fluid_MLUPS']:.1f} | {100 * r['fraction_roofline']:.0f} % / "
               f"{100 * r['fraction_roofline_per_repeat_median']:.0f} % | {r['spheres_MLUPS']:.1f} | "
               f"{r['spheres_over_fluid']:.2f} | {lbs} | {rat} |")
+    print("bulk kernel alone (our step minus the face copies; lbmpy's number is its bare kernel too):")
+    for r in rows:
+        k = r.get("kernel_only_over_lbmpy_per_repeat_median")
+        print(f"  {r['threads']} threads: kernel-only {r['fluid_kernel_only_MLUPS']:.1f} MLUPS = "
+              f"{100 * r['fluid_kernel_only_MLUPS'] / r['roofline_inplace_MLUPS']:.0f} % of the 304 B roofline, "
+              f"faces {r['fluid_faces_ms']:.2f} ms/step" + (f", kernel-only / lbmpy (per repeat) {k:.2f}" if k else ""))
     print("lbmpy variants (MLUPS, median):")
     for r in rows:
         print(f"  {r['threads']} threads: " + ", ".join(f"{k} {v:.1f}" for k, v in r["lbmpy_MLUPS"].items())

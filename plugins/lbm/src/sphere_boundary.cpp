@@ -144,31 +144,11 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   work_.resize(std::size_t(nt) * (6 * ns + 8));
   work = work_.data();
   std::fill(work_.begin(), work_.end(), 0.0);
-  for (int p = 0; p < 4; ++p) pre_row[p] = false;
 }
 
 void SphereLinkRows::row(int j, int k, int tid) const {
   if (!active) return;
   apply_row(c, j, k, work + std::size_t(tid) * (6 * ns + 8));
-}
-
-void SphereLinkRows::row_timed(int j, int k, int tid) const {
-  if (!active || is_pre_row(j, k)) return;
-  double* base = work + std::size_t(tid) * (6 * ns + 8);
-  const double t0 = omp_get_wtime();
-  apply_row(c, j, k, base);
-  base[6 * ns] += omp_get_wtime() - t0;
-}
-
-void SphereLinkRows::apply_pre_rows() const {
-  if (!active) return;
-  const Geometry& g = *c.g;
-  const bool any = pre_row[0] || pre_row[1] || pre_row[2] || pre_row[3];
-  if (!any) return;
-#pragma omp parallel for schedule(static, 2) num_threads(nt) if (g.interior() >= 32768)
-  for (int k = 0; k < g.nz; ++k)
-    for (int j = 0; j < g.ny; ++j)
-      if (is_pre_row(j, k)) row(j, k, omp_get_thread_num());
 }
 
 void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, double* bc_seconds) const {

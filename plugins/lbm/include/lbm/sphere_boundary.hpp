@@ -13,9 +13,9 @@
 
 namespace lbm {
 
-// Row-wise application of the sphere links, usable inside the bulk kernel's row loop (the
-// links of the fluid nodes of row (j,k) write only slots pulled by those nodes, and read only
-// fluid-node populations, which no link writes): per-thread sums, reduced in thread order.
+// Row-wise application of the sphere links (rows in parallel: the links of the fluid nodes of
+// row (j,k) write only their own pull slots and read only fluid-node populations, which no
+// link writes; both AA layouts): per-thread sums, reduced in thread order.
 struct SphereLinkRows {
   struct Ctx {
     double* f = nullptr;
@@ -32,19 +32,11 @@ struct SphereLinkRows {
   std::size_t ns = 0;
   int nt = 1;
   bool active = false;
-  double* work = nullptr;  // nt x (6 ns + 8): Fx Fy Fz Tx Ty Tz per sphere, then the thread's link time
-  // rows applied before the post faces (pressure): j = 0, j = ny-1, k = 0, k = nz-1
-  bool pre_row[4] = {false, false, false, false};
+  double* work = nullptr;  // nt x (6 ns + 8): Fx Fy Fz Tx Ty Tz per sphere, then padding
 
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
              std::vector<double>& work_, int nthreads);
-  bool is_pre_row(int j, int k) const {
-    return (pre_row[0] && j == 0) || (pre_row[1] && j == c.g->ny - 1) || (pre_row[2] && k == 0) ||
-           (pre_row[3] && k == c.g->nz - 1);
-  }
-  void row(int j, int k, int tid) const;        // all links of row (j, k)
-  void row_timed(int j, int k, int tid) const;  // same, skipping pre rows, timed (inside the kernel)
-  void apply_pre_rows() const;                  // the pre rows, parallel
+  void row(int j, int k, int tid) const;  // all links of row (j, k)
   void finish(std::vector<double>& F, std::vector<double>& T, double* bc_seconds) const;
 };
 
