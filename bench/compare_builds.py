@@ -4,7 +4,10 @@ per-thread force sums are added in the same order): moving spheres (BFL, refill,
 crossings), a no-slip bottom, a moving-wall or pressure top, body force. Used to check that the
 in-place AA kernel reproduces the two-grid pull kernel exactly.
 
-  OMP_NUM_THREADS=1 python bench/compare_builds.py --a build-baseline/python --b build/python [--steps 40]
+  containers/run env LBM_FUSED_LINKS=0 python3 bench/compare_builds.py --a build-baseline/python --b build/python
+(LBM_FUSED_LINKS=0: the two-grid build then applies the links in a separate pass, as the AA
+kernel does, so the force sums are added in the same order; with its fused links the forces
+differ by round-off only, ~1e-16 relative.)
 Each build runs in its own subprocess (same module name); prints max |a - b| per quantity.
 Also checks a version-2 checkpoint written by build a (if a writes v2) loads in build b and
 continues identically.

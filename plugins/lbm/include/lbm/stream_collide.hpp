@@ -27,7 +27,9 @@ namespace detail {
 // Explicit SIMD with GCC vector extensions: VL nodes per vector, the width of the target ISA
 // (AVX-512: 8, AVX: 4, else 2 = SSE2); the arithmetic per lane is the scalar code's (same
 // collision template), the tail of a row runs the scalar instantiation.
-#if defined(__AVX512F__)
+#if defined(LBM_VECTOR_LANES)  // override (benchmarks): 2, 4 or 8
+constexpr int kVL = LBM_VECTOR_LANES;
+#elif defined(__AVX512F__)
 constexpr int kVL = 8;
 #elif defined(__AVX__)
 constexpr int kVL = 4;
