@@ -1,7 +1,7 @@
 # smoke: CI. Tiny beds (cases/yade/profiles/smoke.yaml: L = 4 d, H_s = 6 d), two runs
 # at 26 deg; everything should fit in <= 10 min on 2 cores. NOT physics.
 profile: smoke
-backends: [yade]
+backends: [yade, liggghts]     # both backends on the same beds: figure S1
 grid:
   - theta: 26
     nu0: [0.57, 0.62]

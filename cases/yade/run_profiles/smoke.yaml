@@ -22,7 +22,7 @@ gamma_n: 0.057
 kt_over_kn: 0.8
 gamma_t: 0.0
 dt_dem: 1.0e-6
-t_end: 0.02
+t_end: 0.1               # long enough for the dense bed's dilatant suction (p_f(0) ~ -7 Pa at 15 ms) and its creep
 sample_grains: 1.0e-3
 sample_fluid: 1.0e-3
 sample_contacts: 5.0e-3
