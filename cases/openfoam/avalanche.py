@@ -1,0 +1,493 @@
+"""Immersed granular avalanche (SPEC section 5) with OpenFOAM v1912's DPMFoam: an
+unresolved CFD-DEM cross-check of the LBM runs on the same bed.
+
+    python3 cases/openfoam/avalanche.py --bed BED.parquet --profile smoke --theta 26 --out DIR
+    ... --set t_end=0.05 --set tile=2    override parameters of the profile
+    ... --resume                         continue the DPMFoam run in DIR/case
+
+Same command line as cases/yade/avalanche.py. Checks every input before anything is
+written (bed file, profile, theta, mesh versus bed, every grain inside the mesh), writes
+the OpenFOAM case into DIR/case (templates in cases/openfoam/templates, Allrun, Allclean),
+runs it (blockMesh, DPMFoam inject stage, setgrains.py, DPMFoam run stage) and converts
+its output into the raw schema of SPEC section 5 in DIR: grains.parquet,
+contacts.parquet (empty: DPMFoam does not write its contacts), fluid_profiles.parquet
+and, last, run.json. Modelling choices (buoyancy, fixed grains, contact-law mismatch,
+periodicity): cases/openfoam/README.md.
+
+Parameters: the physical ones from cases/yade/run_profiles/<profile>.yaml (shared with
+the YADE backend), the OpenFOAM ones from cases/openfoam/run_profiles/<profile>.yaml;
+--set key=value overrides either.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from string import Template
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+sys.path.insert(0, str(ROOT / "cases" / "yade"))
+sys.path.insert(0, str(HERE))
+
+
+
+def die(msg):
+    print(f"avalanche.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+# ---------------------------------------------------------------- parameters
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="avalanche.py", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
+    ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
+    ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
+    ap.add_argument("--out", required=True, help="run folder")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
+    ap.add_argument("--resume", action="store_true", help="continue the DPMFoam run in --out")
+    return ap.parse_args(argv)
+
+
+# the physical parameters this backend uses from the shared (YADE) profile
+SHARED = ("H_f_extra_d", "rho_f", "eta", "rho_s", "g", "mu_s", "kn", "gamma_n", "kt_over_kn", "gamma_t",
+          "dt_dem", "t_end", "sample_grains", "sample_fluid", "sample_contacts")
+RANGES = {  # parameter: (low, high, inclusive low) -- SI
+    "H_f_extra_d": (0, 1000, False), "rho_f": (0, math.inf, False), "eta": (0, math.inf, False),
+    "rho_s": (0, math.inf, False), "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False),
+    "gamma_n": (0, math.inf, True), "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True),
+    "dt_dem": (0, 1, False), "t_end": (0, 1e3, False), "sample_grains": (0, math.inf, False),
+    "sample_fluid": (0, math.inf, False), "sample_contacts": (0, math.inf, False),
+    "tile": (1, 10, True), "cells_per_L": (1, 100, True), "dz_d": (0, 100, False), "poisson": (-1, 0.5, False),
+    "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "alphaMax": (0, 1, False),
+    "mesh_L_x": (0, math.inf, True), "mesh_L_y": (0, math.inf, True), "mesh_z_top": (0, math.inf, True)}
+INTEGER = ("tile", "cells_per_L")
+
+
+def load_profile(name, sets):
+    import yaml
+    yp, fp = ROOT / "cases" / "yade" / "run_profiles" / f"{name}.yaml", HERE / "run_profiles" / f"{name}.yaml"
+    if not yp.exists() or not fp.exists():
+        known = sorted(set(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
+                       & set(p.stem for p in (ROOT / "cases" / "yade" / "run_profiles").glob("*.yaml")))
+        die(f"--profile = '{name}' is not one of {known}")
+    shared = yaml.safe_load(yp.read_text())
+    P = {k: shared[k] for k in SHARED}
+    P.update(yaml.safe_load(fp.read_text()))
+    for kv in sets:
+        if "=" not in kv:
+            die(f"--set '{kv}' must be KEY=VALUE")
+        k, v = kv.split("=", 1)
+        if k not in P:
+            die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
+        try:
+            P[k] = float(yaml.safe_load(v))
+        except (TypeError, ValueError):
+            die(f"--set {k}={v}: {k} must be a number")
+    for k, (lo, hi, incl) in RANGES.items():
+        v = P[k]
+        if not (isinstance(v, (int, float)) and (v >= lo if incl else v > lo) and v <= hi):
+            die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
+    for k in INTEGER:
+        if float(P[k]) != int(P[k]):
+            die(f"{k} = {P[k]} must be a whole number")
+        P[k] = int(P[k])
+    return P
+
+
+def check_bed(path, P):
+    """Read and check the bed against the mesh it will get; returns (grains, meta, mesh)."""
+    import numpy as np
+    import pandas as pd
+    import bedio
+    p = Path(path)
+    stem = p.with_suffix("") if p.suffix in (".parquet", ".csv", ".json") else p
+    if not Path(f"{stem}.json").exists() or not (Path(f"{stem}.parquet").exists() or Path(f"{stem}.csv").exists()):
+        die(f"--bed: no such bed file '{path}' (need {stem}.parquet or .csv and {stem}.json; "
+            "prepare it with cases/yade/prepare.py)")
+    try:
+        meta = __import__("json").loads(Path(f"{stem}.json").read_text())
+        raw = pd.read_parquet(f"{stem}.parquet") if Path(f"{stem}.parquet").exists() else pd.read_csv(f"{stem}.csv")
+        for k in ("L_x", "L_y", "z_base", "H_s", "d_mean"):
+            float(meta[k])
+        for c in ("id", "x", "y", "z", "r"):
+            raw[c].to_numpy(float)
+    except (ValueError, KeyError, OSError) as e:
+        die(f"--bed '{path}': unreadable bed ({type(e).__name__}: {e})")
+    d = float(meta["d_mean"])
+    tile = P["tile"]
+    Lx, Ly = tile * float(meta["L_x"]), tile * float(meta["L_y"])
+    for ax, L, key in (("x", Lx, "mesh_L_x"), ("y", Ly, "mesh_L_y")):
+        m = P[key]
+        if m > 0 and abs(m - L) > 1e-9 * L:
+            what = "wider than" if L > m else "narrower than"
+            die(f"--bed '{path}': the bed ({tile} x L_{ax} = {L:.6g} m) is {what} the mesh ({key} = {m:.6g} m); "
+                f"the periodic mesh must be exactly tile x L_{ax} of the bed")
+    z_top_auto = float(meta["z_base"]) + float(meta["H_s"]) + P["H_f_extra_d"] * d
+    z_top = P["mesh_z_top"] if P["mesh_z_top"] > 0 else z_top_auto
+    nz = max(1, int(math.ceil(z_top / (P["dz_d"] * d) - 1e-9)))
+    if P["mesh_z_top"] > 0:          # given: cells of height close to dz_d d, exactly z_top
+        nz = max(1, int(round(z_top / (P["dz_d"] * d))))
+    else:
+        z_top = nz * P["dz_d"] * d
+    # every grain inside the (untiled) mesh: x, y in [0, L), whole sphere in 0 <= z <= z_top
+    x, y, z, r = (raw[c].to_numpy(float) for c in "xyzr")
+    tol = 1e-9 * d
+    out = ((x < 0) | (x >= float(meta["L_x"])) | (y < 0) | (y >= float(meta["L_y"]))
+           | (z - r < -tol) | (z + r > z_top + tol) | ~np.isfinite(x + y + z + r))
+    if out.any():
+        i = int(np.flatnonzero(out)[0])
+        die(f"--bed '{path}': grain {int(raw['id'].iloc[i])} at ({x[i]:.4g}, {y[i]:.4g}, {z[i]:.4g}) m, r = {r[i]:.3g} m "
+            f"lies outside the mesh [0, {meta['L_x']:.4g}) x [0, {meta['L_y']:.4g}) x [0, {z_top:.4g}] m")
+    try:
+        grains, meta = bedio.read_bed(path)
+    except (ValueError, FileNotFoundError, KeyError) as e:
+        die(f"--bed '{path}': {e}")
+    if not 0 < meta["nu_0"] <= 0.7405:
+        die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
+    n = P["cells_per_L"] * tile
+    mesh = {"L_x": Lx, "L_y": Ly, "z_top": z_top, "nx": n, "ny": n, "nz": nz,
+            "dx": Lx / n, "dy": Ly / n, "dz": z_top / nz}
+    if min(mesh["dx"], mesh["dy"]) < 2 * (2 * grains.r.max()):
+        die(f"cells_per_L = {P['cells_per_L']}: lateral cells of {min(mesh['dx'], mesh['dy']) / d:.3g} d are "
+            f"smaller than two grain diameters (unresolved CFD-DEM needs cells >> d)")
+    return grains, meta, mesh
+
+
+def tiled(grains, meta, tile):
+    """The bed repeated tile x tile times in x, y (ids k N + id, k the copy)."""
+    import pandas as pd
+    if tile == 1:
+        return grains.reset_index(drop=True)
+    n = len(grains)
+    parts = []
+    for a in range(tile):
+        for b in range(tile):
+            g = grains.copy()
+            g["x"] += a * meta["L_x"]
+            g["y"] += b * meta["L_y"]
+            g["id"] += (a * tile + b) * n
+            parts.append(g)
+    return pd.concat(parts, ignore_index=True)
+
+
+# ---------------------------------------------------------------- contact law
+def contact_params(P, grains, meta, theta):
+    """pairSpringSliderDashpot (b = 1) parameters closest to SPEC 2, and its mismatch.
+
+    v1912, lengths in the case's unit ell: f_n = k_N delta - eta_N v_n with
+    k_N = 4/3 sqrt(R) E*, E* = E / (2 (1 - nu^2)), R = r_A r_B / (r_A + r_B);
+    eta_N = alpha sqrt(M k_N) delta^(1/4), M the reduced mass; tangential
+    k_T = 8 sqrt(R delta) G*, G* = G / (2 (2 - nu)), G = E / (2 (1 + nu)), damping
+    eta_T = eta_N; Coulomb slip resets the tangential spring to zero.
+    A stiffness [kg/s2] does not depend on the length unit, but sqrt(R) and sqrt(delta) do:
+    the case is written in the length unit ell that gives k_T / k_N = kt_over_kn at the
+    reference overlap delta_ref (k_N = kn at the mean pair by the choice of E).
+    """
+    d = meta["d_mean"]
+    mob = grains[~grains.fixed]
+    nu = P["poisson"]
+    m_ref = P["rho_s"] * math.pi * d ** 3 / 6
+    M_ref = m_ref / 2
+    sigma_mid = meta["nu_0"] * (P["rho_s"] - P["rho_f"]) * P["g"] * max(math.cos(theta), 0.1) * meta["H_s"] / 2
+    delta_ref = sigma_mid * d * d / P["kn"]           # overlap of a contact carrying sigma_zz(H_s / 2) d^2 [m]
+    if P["length_unit"] > 0:
+        ell = P["length_unit"]
+    elif P["kt_over_kn"] > 0:   # k_T/k_N = 6 sqrt(delta/ell) G*/E* = 3 sqrt(delta/ell) (1 - nu)/(2 - nu)
+        ell = delta_ref / (P["kt_over_kn"] * (2 - nu) / (3 * (1 - nu))) ** 2
+    else:
+        ell = 1.0
+    R_ref = d / 4 / ell                                 # two grains of the mean diameter [ell]
+    Estar = P["kn"] / (4.0 / 3.0 * math.sqrt(R_ref))
+    E = 2 * (1 - nu ** 2) * Estar
+    dl = delta_ref / ell
+    alpha = P["gamma_n"] / (math.sqrt(M_ref * P["kn"]) * dl ** 0.25)
+    Gstar = E / (2 * (1 + nu)) / (2 * (2 - nu))
+    kT_ref = 8 * math.sqrt(R_ref * dl) * Gstar
+    r = mob.r.to_numpy() / ell
+    # wall (the flat floor): v1912 wallSpringSliderDashpot, k_N = 4/3 sqrt(r) E*_w with
+    # 1/E*_w = (1 - nu^2)/E + (1 - nu_w^2)/E_w, nu_w = nu; kn at r = d/2
+    Estar_w = P["kn"] / (4.0 / 3.0 * math.sqrt(d / 2 / ell))
+    inv = 1 / Estar_w - (1 - nu ** 2) / E
+    E_wall = (1 - nu ** 2) / inv if inv > 0 else 1e3 * E
+    alpha_wall = P["gamma_n"] / (math.sqrt(m_ref * P["kn"]) * dl ** 0.25)
+    zeta = P["gamma_n"] / (2 * math.sqrt(M_ref * P["kn"]))
+    return {"length_unit_m": ell, "youngsModulus": E, "poissonsRatio": nu, "Estar": Estar, "alpha": alpha,
+            "b": 1.0, "E_wall": E_wall, "alpha_wall": alpha_wall, "delta_ref_m": delta_ref,
+            "kn_at_mean_pair": P["kn"],
+            "kn_range": [4 / 3 * math.sqrt(r.min() / 2) * Estar, 4 / 3 * math.sqrt(r.max() / 2) * Estar],
+            "kn_scaling": "(R/R_mean_pair)^(1/2)",
+            "gamma_n_at_delta_ref_mean_pair": P["gamma_n"],
+            "gamma_n_scaling": "(delta/delta_ref)^(1/4) (M/M_mean_pair)^(1/2) (k_N/kn)^(1/2)",
+            "kt_at_delta_ref": kT_ref, "kt_over_kn_at_delta_ref": kT_ref / P["kn"],
+            "kt_scaling": "(R/R_mean_pair)^(1/2) (delta/delta_ref)^(1/2)",
+            "kt_over_kn_spec": P["kt_over_kn"], "gamma_t": "eta_N (SPEC: %g)" % P["gamma_t"],
+            "restitution_spec_linear": math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)) if zeta < 1 else 0.0,
+            "tangential_slip": "spring reset to 0 on Coulomb slip (SPEC: capped at mu f_n)"}
+
+
+# ---------------------------------------------------------------- case writing
+def body_force(P, theta):
+    """constant/g: gravity tilted by theta, g (sin theta, 0, -cos theta)."""
+    import numpy as np
+    return np.array([P["g"] * math.sin(theta), 0.0, -P["g"] * math.cos(theta)])
+
+
+def fill(name, **kw):
+    return Template((HERE / "templates" / name).read_text()).substitute(**{k: str(v) for k, v in kw.items()})
+
+
+def foam_vec(v):
+    return "(" + " ".join(repr(float(a)) for a in v) + ")"
+
+
+def write_case(case, P, grains, meta, mesh, theta, cp, dt):
+    """The OpenFOAM case in the length unit ell = cp["length_unit_m"] (mass in kg, time in s)."""
+    import numpy as np
+    import foamio
+    ell = cp["length_unit_m"]
+    sysd, const, zero = case / "system", case / "constant", case / "0"
+    for f in (sysd, const, zero):
+        f.mkdir(parents=True, exist_ok=True)
+    g = body_force(P, theta) / ell                       # [ell/s2]
+    Lx, Ly, zt = mesh["L_x"] / ell, mesh["L_y"] / ell, mesh["z_top"] / ell
+    (sysd / "blockMeshDict").write_text(fill("blockMeshDict", Lx=repr(Lx), Ly=repr(Ly), ztop=repr(zt),
+                                             nx=mesh["nx"], ny=mesh["ny"], nz=mesh["nz"]))
+    n_end = int(round(P["t_end"] / dt))
+    w = max(1, int(round(min(P["sample_grains"], P["sample_fluid"]) / dt)))
+    dt_inject = 1e-12
+    (sysd / "controlDict.inject").write_text(fill("controlDict", STAGE="inject", dt_inject=dt_inject,
+                                                  endTime=dt_inject, deltaT=dt_inject, writeSteps=1))
+    (sysd / "controlDict.run").write_text(fill("controlDict", STAGE="run", dt_inject=dt_inject,
+                                               endTime=repr(n_end * dt), deltaT=repr(dt), writeSteps=w))
+    for f in ("fvSchemes", "fvSolution"):
+        shutil.copy(HERE / "templates" / f, sysd / f)
+    rho_f, rho_s = P["rho_f"] * ell ** 3, P["rho_s"] * ell ** 3      # [kg/ell3]
+    (const / "transportProperties").write_text(fill("transportProperties", rho_f=repr(rho_f),
+                                                    nu=repr(P["eta"] / P["rho_f"] / ell ** 2)))
+    shutil.copy(HERE / "templates" / "turbulenceProperties.air", const / "turbulenceProperties.air")
+    (const / "g").write_text(fill("g", gx=repr(float(g[0])), gy=repr(float(g[1])), gz=repr(float(g[2]))))
+    shutil.copy(HERE / "templates" / "U.air", zero / "U.air")
+    # hydrostatic kinematic pressure of g, 0 at (L_x/2, ., z_top): the initial field and the top values
+    nx, ny, nz = mesh["nx"], mesh["ny"], mesh["nz"]
+    xc = (np.arange(nx) + 0.5) * Lx / nx
+    zc = (np.arange(nz) + 0.5) * zt / nz
+    ph = (g[0] * (xc[None, None, :] - Lx / 2) + g[2] * (zc[:, None, None] - zt)) * np.ones((nz, ny, nx))
+    ptop = np.tile(g[0] * (xc - Lx / 2), ny)
+    lst = lambda v: f"nonuniform List<scalar> {len(v)}(" + " ".join(repr(float(a)) for a in v) + ")"  # noqa: E731
+    (zero / "p").write_text(fill("p", p_internal=lst(ph.ravel()), p_top=("uniform 0" if nx == 1 else lst(ptop)),
+                                 jump=repr(float(g[0] * Lx))))
+    inj = ("        bed\n        {\n            type            manualInjection;\n            massTotal       0;\n"
+           "            parcelBasisType fixed;\n            nParticle       1;\n            SOI             0;\n"
+           '            positionsFile   "bedPositions";\n            U0              (0 0 0);\n'
+           "            sizeDistribution { type fixedValue; fixedValueDistribution { value %r; } }\n"
+           "        }" % (meta["d_mean"] / ell))
+    common = dict(rho_s=repr(rho_s), E=repr(cp["youngsModulus"]), poisson=P["poisson"], alphaMax=P["alphaMax"],
+                  maxInteractionDistance=repr(float(2 * grains.r.max() * 1.001 / ell)), alpha=repr(cp["alpha"]),
+                  mu_s=P["mu_s"], mu_wall=P["mu_wall"], E_wall=repr(cp["E_wall"]), alpha_wall=repr(cp["alpha_wall"]))
+    (const / "kinematicCloudProperties.inject").write_text(fill("kinematicCloudProperties", STAGE="inject",
+                                                                INJECTION=inj, **common))
+    (const / "kinematicCloudProperties.run").write_text(fill("kinematicCloudProperties", STAGE="run",
+                                                             INJECTION="", **common))
+    xyz = grains[["x", "y", "z"]].to_numpy() / ell
+    (const / "bedPositions").write_text(foamio.header("vectorField", "bedPositions", "constant")
+                                        + f"{len(grains)}\n(\n" + "\n".join(foam_vec(v) for v in xyz) + "\n)\n")
+    with open(const / "grains.csv", "w") as f:        # case units (ell, kg/ell3)
+        f.write("id,x,y,z,r,fixed,rho\n")
+        for row, (x, y, z) in zip(grains.itertuples(), xyz):
+            f.write(f"{int(row.id)},{float(x)!r},{float(y)!r},{float(z)!r},{float(row.r / ell)!r},"
+                    f"{int(row.fixed)},{rho_s!r}\n")
+    for f in ("Allrun", "Allclean", "setgrains.py", "foamio.py"):
+        shutil.copy(HERE / f, case / f)
+    return n_end, w
+
+
+# ---------------------------------------------------------------- conversion
+def time_dirs(case):
+    out = []
+    for p in case.iterdir():
+        if p.is_dir():
+            try:
+                out.append((float(p.name), p))
+            except ValueError:
+                pass
+    return sorted(out)
+
+
+def convert(case, P, grains, mesh, dt, gc, ell):
+    """The case's time folders -> grains and fluid-profile frames of the raw schema."""
+    import numpy as np
+    import pandas as pd
+    import foamio
+    parcels = pd.read_csv(case / "constant" / "parcels.csv")
+    ids = parcels.sort_values("origId")["id"].to_numpy()
+    by_id = grains.set_index("id")
+    r_of, fixed_of = by_id.r, by_id.fixed
+    n = len(grains)
+    Lx, Ly = mesh["L_x"], mesh["L_y"]
+    ncell = mesh["nx"] * mesh["ny"] * mesh["nz"]
+    layer = np.arange(ncell) // (mesh["nx"] * mesh["ny"])
+    xc = (np.arange(ncell) % mesh["nx"] + 0.5) * mesh["dx"]
+    zcell = (layer + 0.5) * mesh["dz"]
+    p_hyd = gc[0] * (xc - Lx / 2) + gc[2] * (zcell - mesh["z_top"])    # kinematic [m2/s2], 0 at the top centre
+    zc = (np.arange(mesh["nz"]) + 0.5) * mesh["dz"]
+    eg = max(1, int(round(P["sample_grains"] / dt)))
+    ef = max(1, int(round(P["sample_fluid"] / dt)))
+    prev = by_id.loc[ids, ["x", "y", "z"]].to_numpy()     # unwrapping reference (t = 0: the bed)
+    G, F = [], []
+    for t, p in time_dirs(case):
+        step = int(round(t / dt))
+        cl = p / "lagrangian" / "kinematicCloud"
+        if (step % eg == 0) and (cl / "origId").exists():
+            orig = foamio.read_lagrangian_field(cl / "origId").astype(int)
+            if len(orig) != n:
+                raise RuntimeError(f"{p.name}: {len(orig)} parcels, {n} grains (a grain left the mesh)")
+            order = np.argsort(orig)
+            if t == 0:
+                pos = foamio.read_positions(cl / "positions")[order] * ell
+            else:
+                pos = foamio.read_positions(cl / "positions")[order] * ell
+            U = foamio.read_lagrangian_field(cl / "U")[order] * ell
+            dd = foamio.read_lagrangian_field(cl / "d")[order]                # [ell]
+            rho = foamio.read_lagrangian_field(cl / "rho")[order]             # [kg/ell3]
+            am = foamio.read_lagrangian_field(cl / "angularMomentum")[order]  # [kg ell2/s]
+            inertia = 0.1 * rho * math.pi * dd ** 3 / 6 * dd ** 2            # sphere: m d^2 / 10 [kg ell2]
+            w = am / inertia[:, None]                                          # [1/s]
+            # unwrap x, y: the nearest periodic image of the previous sample (grains move << L/2)
+            for a, L in ((0, Lx), (1, Ly)):
+                pos[:, a] = prev[:, a] + (pos[:, a] - prev[:, a]) - L * np.round((pos[:, a] - prev[:, a]) / L)
+            prev = pos.copy()
+            G.append(pd.DataFrame({"t": step * dt, "id": ids, "x": pos[:, 0], "y": pos[:, 1], "z": pos[:, 2],
+                                   "vx": U[:, 0], "vy": U[:, 1], "vz": U[:, 2], "wx": w[:, 0], "wy": w[:, 1],
+                                   "wz": w[:, 2], "r": r_of.loc[ids].to_numpy(), "fixed": fixed_of.loc[ids].to_numpy()}))
+        if step % ef == 0 and (p / "p").exists():
+            pk = foamio.read_internal_field(p / "p", ncell) * ell ** 2
+            Uf = foamio.read_internal_field(p / "U.air", ncell) * ell
+            al = foamio.read_internal_field(p / "alpha.air", ncell) if (p / "alpha.air").exists() else None
+            cnt = np.bincount(layer, minlength=mesh["nz"])
+            mean = lambda v: np.bincount(layer, weights=v, minlength=mesh["nz"]) / cnt  # noqa: E731
+            sf = 1 - mean(al) if al is not None else np.full(mesh["nz"], np.nan)
+            F.append(pd.DataFrame({"t": step * dt, "z": zc, "p_f": P["rho_f"] * mean(pk - p_hyd), "ux": mean(Uf[:, 0]),
+                                   "uy": mean(Uf[:, 1]), "uz": mean(Uf[:, 2]), "solid_fraction": sf}))
+    g = pd.concat(G, ignore_index=True)
+    f = pd.concat(F, ignore_index=True) if F else pd.DataFrame(columns=["t", "z", "p_f", "ux", "uy", "uz",
+                                                                      "solid_fraction"])
+    g["id"] = g["id"].astype("int64")
+    g["fixed"] = g["fixed"].astype(bool)
+    return g, f
+
+
+def empty_contacts():
+    import pandas as pd
+    cols = ["t", "id1", "id2", "nx", "ny", "nz", "fn", "ftx", "fty", "ftz", "lx", "ly", "lz"]
+    df = pd.DataFrame({c: pd.Series(dtype="int64" if c in ("id1", "id2") else "float64") for c in cols})
+    return df
+
+
+def openfoam_version():
+    try:
+        out = subprocess.run(["DPMFoam", "-help"], capture_output=True, text=True, timeout=60).stdout
+        m = re.search(r"(v\d{4}\S*)", out)
+        return m.group(1) if m else "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+# ---------------------------------------------------------------- main
+def main(argv=None):
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    P = load_profile(args.profile, args.set)
+    if not 0 <= args.theta < 45:
+        die(f"--theta = {args.theta} must be in [0, 45) degrees")
+    grains0, meta, mesh = check_bed(args.bed, P)
+    if shutil.which("DPMFoam") is None or shutil.which("blockMesh") is None:
+        die("DPMFoam/blockMesh not on PATH: run inside the project runtime (containers/run)")
+    import bedio
+    theta = math.radians(args.theta)
+    grains = tiled(grains0, meta, P["tile"])
+    cp = contact_params(P, grains, meta, theta)
+    dt = P["dt_dem"] * P["dt_factor"]
+    if P["t_end"] < max(P["sample_grains"], P["sample_fluid"]) * (1 - 1e-9):
+        die(f"t_end = {P['t_end']} s must be >= the sampling intervals sample_grains = {P['sample_grains']} s, "
+            f"sample_fluid = {P['sample_fluid']} s")
+    m_min = P["rho_s"] * math.pi / 6 * (2 * grains.r[~grains.fixed].min()) ** 3
+    t_contact = math.pi * math.sqrt(m_min / 2 / P["kn"])
+    if dt > t_contact / 8:
+        die(f"dt_dem = {dt} s must resolve the contact: <= contact duration / 8 = {t_contact / 8:.3g} s")
+    nu0 = meta["nu_0"]
+    sigma_zz = nu0 * (P["rho_s"] - P["rho_f"]) * P["g"] * meta["H_s"] * math.cos(theta)
+    kappa = P["kn"] / (sigma_zz * meta["d_mean"]) if sigma_zz > 0 else math.inf
+
+    out = Path(args.out)
+    case = out / "case"
+    resume = args.resume and (case / "0" / "lagrangian" / "kinematicCloud" / "d").exists()
+    if args.resume and not resume:
+        print(f"avalanche.py: nothing to resume in {case}, starting from the bed", file=sys.stderr)
+    out.mkdir(parents=True, exist_ok=True)
+    for f in ("run.json",):                      # a previous run's marker of completion
+        (out / f).unlink(missing_ok=True)
+    if not resume:
+        if case.exists():
+            shutil.rmtree(case)
+    n_end, w = write_case(case, P, grains, meta, mesh, theta, cp, dt)
+    print(f"avalanche.py: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains, tile {P['tile']}), "
+          f"theta = {args.theta} deg, profile {args.profile}, mesh {mesh['nx']}x{mesh['ny']}x{mesh['nz']}, "
+          f"{n_end} steps of {dt} s, kappa {kappa:.3g}, {'resuming' if resume else 'from rest'}", flush=True)
+    t0 = time.time()
+    rc = subprocess.call(["sh", str(case / "Allrun")] + (["-resume"] if resume else []))
+    wall = time.time() - t0
+    if rc != 0:
+        log = case / "log.DPMFoam"
+        tail = log.read_text()[-2000:] if log.exists() else ""
+        die(f"Allrun failed (exit {rc}) after {wall:.0f} s; see logs in {case}\n{tail}")
+    tlast = time_dirs(case)[-1][0]
+    if abs(tlast - n_end * dt) > 0.5 * dt:
+        die(f"DPMFoam stopped at t = {tlast} s before t_end = {n_end * dt} s; see {case}/log.DPMFoam")
+    g, f = convert(case, P, grains, mesh, dt, body_force(P, theta), cp["length_unit_m"])
+    bedio.write_table(out / "grains.parquet", g)
+    bedio.write_table(out / "fluid_profiles.parquet", f)
+    bedio.write_table(out / "contacts.parquet", empty_contacts())
+    try:
+        commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
+                                text=True).stdout.strip() or "unknown"
+    except OSError:
+        commit = "unknown"
+    tile = P["tile"]
+    gvec = [P["g"] * math.sin(theta), 0.0, -P["g"] * math.cos(theta)]
+    run = {
+        "status": "done", "backend": "openfoam", "profile": args.profile, "bed": str(args.bed),
+        "theta_deg": args.theta, "nu_0": nu0, "L_x": mesh["L_x"], "L_y": mesh["L_y"], "z_base": meta["z_base"],
+        "H_s": meta["H_s"], "N_mobile": meta["N_mobile"] * tile ** 2, "N_fixed": meta["N_fixed"] * tile ** 2,
+        "d_mean": meta["d_mean"], "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"],
+        "gravity": gvec, "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"],
+        "kt": P["kt_over_kn"] * P["kn"], "gamma_t": P["gamma_t"], "parameters": P, "t_end": n_end * dt,
+        "tile": tile, "bed_L_x": meta["L_x"], "bed_L_y": meta["L_y"],
+        "derived": {"dt_DEM": dt, "dt_CFD": dt, "substeps": 1, "mesh_cells": [mesh["nx"], mesh["ny"], mesh["nz"]],
+                    "cell_size": [mesh["dx"], mesh["dy"], mesh["dz"]], "cell_over_d": mesh["dx"] / meta["d_mean"],
+                    "z_top_fluid": mesh["z_top"], "kappa": kappa, "sigma_zz_base": sigma_zz,
+                    "contact_duration_min_pair": t_contact, "contact_model": cp},
+        "contacts": "not exposed: DPMFoam v1912 (pairCollision) keeps contact forces internal; contacts.parquet "
+                    "is empty with the schema's columns",
+        "buoyancy": "grains: the gravity particle force (rho_s - rho_f) V g (its factor 1 - rho_f/rho_s); fluid: "
+                    "body force rho_f g balanced hydrostatically (z by p, x by a fixed jump g_x L_x of p across the "
+                    "cyclic x patches: no mean excess gradient along x); p_f = rho_f (p - g . (r - r_top)), "
+                    "r_top = (L_x/2, ., z_top)",
+        "fixed_grains": "NOT held: the bed's base grains are ordinary grains (density rho_s) resting on a flat "
+                        f"no-slip floor of friction mu_wall = {P['mu_wall']}; DPMFoam v1912 cannot hold a parcel in "
+                        "place under gravity (cases/openfoam/NOTES.md); fixed = True marks them in the outputs",
+        "versions": {"openfoam": openfoam_version(), "solver": "DPMFoam", "git_commit": commit},
+        "wall_time_s": wall, "wall_per_simulated_s": wall / (n_end * dt), "resumed": bool(resume),
+    }
+    bedio.write_json(out / "run.json", run)
+    print(f"avalanche.py: done, t = {n_end * dt:.4f} s in {wall:.1f} s wall; outputs in {out}")
+
+
+if __name__ == "__main__":
+    main()
