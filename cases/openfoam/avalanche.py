@@ -373,7 +373,14 @@ def convert(case, P, grains, mesh, dt, gc, ell):
             al = foamio.read_internal_field(p / "alpha.air", ncell) if (p / "alpha.air").exists() else None
             cnt = np.bincount(layer, minlength=mesh["nz"])
             mean = lambda v: np.bincount(layer, weights=v, minlength=mesh["nz"]) / cnt  # noqa: E731
-            sf = 1 - mean(al) if al is not None else np.full(mesh["nz"], np.nan)
+            if al is None:   # t = 0 (no alpha.air yet): DPMFoam's definition, grain volume by centre cell
+                zz = G[-1].z.to_numpy() if G and G[-1].t.iloc[0] == step * dt else by_id.loc[ids, "z"].to_numpy()
+                k = np.clip((zz / mesh["dz"]).astype(int), 0, mesh["nz"] - 1)
+                vol = 4 / 3 * math.pi * by_id.loc[ids, "r"].to_numpy() ** 3
+                sf = np.minimum(np.bincount(k, weights=vol, minlength=mesh["nz"]) / (Lx * Ly * mesh["dz"]),
+                                P["alphaMax"])
+            else:
+                sf = 1 - mean(al)
             F.append(pd.DataFrame({"t": step * dt, "z": zc, "p_f": P["rho_f"] * mean(pk - p_hyd), "ux": mean(Uf[:, 0]),
                                    "uy": mean(Uf[:, 1]), "uz": mean(Uf[:, 2]), "solid_fraction": sf}))
     g = pd.concat(G, ignore_index=True)
