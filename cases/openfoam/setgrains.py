@@ -5,7 +5,7 @@ diameter and density, zero its velocity, and make the result the cloud at t = 0.
 
 manualInjection (stage `inject`) gives every parcel the same diameter and density. This
 script reads constant/grains.csv (the bed's grains in injection order: id, x, y, z, r,
-fixed, rho), matches each parcel to its grain by origId (injection order) and checks the
+fixed, rho; optional ux, uy, uz initial velocities), matches each parcel to its grain by origId (injection order) and checks the
 match by position, rewrites d, rho, U, angularMomentum in the injection time folder and
 moves that cloud to 0/lagrangian (the `run` stage reads it there). Writes
 constant/parcels.csv (origId -> bed id) for the converter.
@@ -54,7 +54,11 @@ def main(case):
     foamio.write_lagrangian_field(src / "dTarget", "scalarField", "dTarget", 2 * gi[:, 3], loc)
     foamio.write_lagrangian_field(src / "rho", "scalarField", "rho", gi[:, 4], loc)
     zero = np.zeros((n, 3))
-    for name in ("U", "angularMomentum", "f", "torque", "UTurb"):
+    if all(k in rows[0] for k in ("ux", "uy", "uz")):     # optional initial velocities (tests)
+        u0 = np.array([[float(r[k]) for k in ("ux", "uy", "uz")] for r in rows])[orig]
+        foamio.write_lagrangian_field(src / "U", "vectorField", "U", u0, loc)
+    for name in (("angularMomentum", "f", "torque", "UTurb") if "ux" in rows[0] else
+                 ("U", "angularMomentum", "f", "torque", "UTurb")):
         if (src / name).exists():
             foamio.write_lagrangian_field(src / name, "vectorField", name, zero, loc)
     dst = case / "0" / "lagrangian"
