@@ -66,7 +66,7 @@ RANGES = {  # parameter: (low, high, inclusive low) -- SI
     "dt_dem": (0, 1, False), "t_end": (0, 1e3, False), "sample_grains": (0, math.inf, False),
     "sample_fluid": (0, math.inf, False), "sample_contacts": (0, math.inf, False),
     "tile": (1, 10, True), "cells_per_L": (1, 100, True), "dz_d": (0, 100, False), "poisson": (-1, 0.5, False),
-    "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "alphaMax": (0, 1, False),
+    "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "settle_time": (0, 10, True), "alphaMax": (0, 1, False),
     "mesh_L_x": (0, math.inf, True), "mesh_L_y": (0, math.inf, True), "mesh_z_top": (0, math.inf, True)}
 INTEGER = ("tile", "cells_per_L")
 
@@ -240,6 +240,11 @@ def body_force(P, theta):
     return np.array([P["g"] * math.sin(theta), 0.0, -P["g"] * math.cos(theta)])
 
 
+def bedio_json(path, obj):
+    import bedio
+    bedio.write_json(path, obj)
+
+
 def fill(name, **kw):
     return Template((HERE / "templates" / name).read_text()).substitute(**{k: str(v) for k, v in kw.items()})
 
@@ -273,17 +278,36 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
     (const / "transportProperties").write_text(fill("transportProperties", rho_f=repr(rho_f),
                                                     nu=repr(P["eta"] / P["rho_f"] / ell ** 2)))
     shutil.copy(HERE / "templates" / "turbulenceProperties.air", const / "turbulenceProperties.air")
-    (const / "g").write_text(fill("g", gx=repr(float(g[0])), gy=repr(float(g[1])), gz=repr(float(g[2]))))
+    gvec = lambda v: fill("g", gx=repr(float(v[0])), gy=repr(float(v[1])), gz=repr(float(v[2])))  # noqa: E731
+    (const / "g.run").write_text(gvec(g))
+    (const / "g").write_text(gvec(g))
+    settle = P["settle_time"] > 0
+    g0 = body_force(P, 0.0) / ell
+    if settle:
+        (const / "g.settle").write_text(gvec(g0))
     shutil.copy(HERE / "templates" / "U.air", zero / "U.air")
     # hydrostatic kinematic pressure of g, 0 at (L_x/2, ., z_top): the initial field and the top values
     nx, ny, nz = mesh["nx"], mesh["ny"], mesh["nz"]
     xc = (np.arange(nx) + 0.5) * Lx / nx
     zc = (np.arange(nz) + 0.5) * zt / nz
-    ph = (g[0] * (xc[None, None, :] - Lx / 2) + g[2] * (zc[:, None, None] - zt)) * np.ones((nz, ny, nx))
-    ptop = np.tile(g[0] * (xc - Lx / 2), ny)
+    hyd = lambda gg: ((gg[0] * (xc[None, None, :] - Lx / 2) + gg[2] * (zc[:, None, None] - zt))  # noqa: E731
+                      * np.ones((nz, ny, nx))).ravel()
     lst = lambda v: f"nonuniform List<scalar> {len(v)}(" + " ".join(repr(float(a)) for a in v) + ")"  # noqa: E731
-    (zero / "p").write_text(fill("p", p_internal=lst(ph.ravel()), p_top=("uniform 0" if nx == 1 else lst(ptop)),
-                                 jump=repr(float(g[0] * Lx))))
+    top = lambda gg: "uniform 0" if nx == 1 else lst(np.tile(gg[0] * (xc - Lx / 2), ny))  # noqa: E731
+    p_run = lambda internal: fill("p", p_internal=internal, p_top=top(g), jump=repr(float(g[0] * Lx)))  # noqa: E731
+    if settle:
+        p0 = fill("p", p_internal=lst(hyd(g0)), p_top=top(g0), jump=repr(float(g0[0] * Lx)))
+        (zero / "p").write_text(p0)
+        (zero / "p.settle").write_text(p0)
+        (zero / "p.run").write_text(p_run("P_INTERNAL_FROM_TILT"))
+        bedio_json(const / "tilt.json", {"ncell": nx * ny * nz, "p_hyd_settle": hyd(g0).tolist(),
+                                         "p_hyd_run": hyd(g).tolist()})
+        n_settle = int(round(P["settle_time"] / dt))
+        (sysd / "controlDict.settle").write_text(fill("controlDict", STAGE="settle", dt_inject=dt_inject,
+                                                      endTime=repr(n_settle * dt), deltaT=repr(dt),
+                                                      writeSteps=n_settle))
+    else:
+        (zero / "p").write_text(p_run(lst(hyd(g))))
     inj = ("        bed\n        {\n            type            manualInjection;\n            massTotal       0;\n"
            "            parcelBasisType fixed;\n            nParticle       1;\n            SOI             0;\n"
            '            positionsFile   "bedPositions";\n            U0              (0 0 0);\n'
@@ -304,7 +328,7 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
         for row, (x, y, z) in zip(grains.itertuples(), xyz):
             f.write(f"{int(row.id)},{float(x)!r},{float(y)!r},{float(z)!r},{float(row.r / ell)!r},"
                     f"{int(row.fixed)},{rho_s!r}\n")
-    for f in ("Allrun", "Allclean", "setgrains.py", "foamio.py"):
+    for f in ("Allrun", "Allclean", "setgrains.py", "tilt.py", "foamio.py"):
         shutil.copy(HERE / f, case / f)
     return n_end, w
 
@@ -434,7 +458,7 @@ def main(argv=None):
 
     out = Path(args.out)
     case = out / "case"
-    resume = args.resume and (case / "0" / "lagrangian" / "kinematicCloud" / "d").exists()
+    resume = args.resume and (case / "constant" / "ready").exists()
     if args.resume and not resume:
         print(f"avalanche.py: nothing to resume in {case}, starting from the bed", file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
@@ -475,7 +499,8 @@ def main(argv=None):
         "d_mean": meta["d_mean"], "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"],
         "gravity": gvec, "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"],
         "kt": P["kt_over_kn"] * P["kn"], "gamma_t": P["gamma_t"], "parameters": P, "t_end": n_end * dt,
-        "tile": tile, "bed_L_x": meta["L_x"], "bed_L_y": meta["L_y"],
+        "tile": tile, "bed_L_x": meta["L_x"], "bed_L_y": meta["L_y"], "settle_time": P["settle_time"],
+        "nu_at_t0": bedio.bed_packing_fraction(g[g.t == 0], {**meta, "L_x": mesh["L_x"], "L_y": mesh["L_y"]}),
         "derived": {"dt_DEM": dt, "dt_CFD": dt, "substeps": 1, "mesh_cells": [mesh["nx"], mesh["ny"], mesh["nz"]],
                     "cell_size": [mesh["dx"], mesh["dy"], mesh["dz"]], "cell_over_d": mesh["dx"] / meta["d_mean"],
                     "z_top_fluid": mesh["z_top"], "kappa": kappa, "sigma_zz_base": sigma_zz,

@@ -66,10 +66,12 @@ def test_quiescent_bed_stays_at_rest(quiet):
     assert abs(p0[t_end]) < 0.5 * np.abs(p0).max()     # decaying transient, not growing
 
 
-def test_tilted_fluid_is_hydrostatic_along_periodic_x(tmp_path):
+@pytest.mark.parametrize("settle", [0.0, 1e-4])
+def test_tilted_fluid_is_hydrostatic_along_periodic_x(tmp_path, settle):
     """At theta = 26 deg the fluid's body force along x is carried by the fixed pressure
     jump across the cyclic x faces: the clear fluid above a bed stays at rest (without the
-    jump it would accelerate at g sin(theta): 8.6e-4 m/s after 0.2 ms)."""
+    jump it would accelerate at g sin(theta): 8.6e-4 m/s after 0.2 ms). With a settle
+    stage (untilted, then tilt.py rewrites p for the tilted gravity) likewise."""
     needs_openfoam()
     L, r = 4 * D, D / 2
     rows = [(x * D, y * D, r, r, 1) for x in (0.5, 1.5, 2.5, 3.5) for y in (0.5, 1.5, 2.5, 3.5)]
@@ -77,9 +79,12 @@ def test_tilted_fluid_is_hydrostatic_along_periodic_x(tmp_path):
     bed = write_bed(tmp_path, "bed_tilt", rows, L, z_base=D, H_s=1.5 * D)
     out = tmp_path / "run"
     p = avalanche("--bed", bed, "--profile", "smoke", "--theta", 26, "--out", out, "--set", "t_end=2e-4",
-                  "--set", "sample_grains=1e-4", "--set", "sample_fluid=1e-4")
+                  "--set", "sample_grains=1e-4", "--set", "sample_fluid=1e-4", "--set", f"settle_time={settle}")
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     run, g, f = load(out)
+    assert run["settle_time"] == settle
+    if settle:          # t = 0 is the settled bed, not the bed file
+        assert (out / "case" / "log.tilt").exists()
     clear = f[(f.t == f.t.max()) & (f.z > 4 * D)]
     assert np.abs(clear.ux).max() < 1e-5, clear.ux.abs().max()
     assert np.abs(clear.p_f).max() < 1e-3

@@ -11,6 +11,7 @@ dt_factor: 0.25       # time step (fluid and DEM) = dt_factor * dt_dem. v1912 da
                       # grain rotation blew up within 33 steps at 0.5 dt_dem (smoke), stable at 0.25
 length_unit: 0        # [m] length unit of the OpenFOAM case; 0: the unit that gives k_t/k_n =
                       # kt_over_kn at the reference overlap (README.md, "Contacts"); 1: SI metres
+settle_time: 0.0      # [s] untilted settling before the tilt (the settled state is t = 0); 0: none
 alphaMax: 0.99        # DPMFoam: fluid fraction >= 1 - alphaMax
 mesh_L_x: 0.0         # [m] mesh size in x; 0: tile * L_x of the bed (a different value is refused)
 mesh_L_y: 0.0         # [m] likewise in y
