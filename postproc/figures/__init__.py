@@ -9,4 +9,4 @@ FIGURES = {"2": fig02.make, "3": fig03.make, "4": fig04.make, "5": fig05.make, "
            "9": fig09.make, "13": fig13.make, "15": fig15_16.make15, "16": fig15_16.make16,
            "18": fig18_19.make18, "19": fig18_19.make19, "7": fig07.make, "8": fig08.make,
            "10": fig10.make, "11": fig11_12.make11, "12": fig11_12.make12, "14": fig14.make,
-           "17": fig17.make, "20": fig20.make, "21": fig21.make, "S1": fig_backends.make, "S3": figS3.make}
+           "17": fig17.make, "20": fig20.make, "21": fig21.make, "S1": fig_backends.make, "S2": fig_backends.make, "S3": figS3.make}

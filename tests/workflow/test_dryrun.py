@@ -69,7 +69,6 @@ def bad(cfg_base, **changes):
     ({"theta": 50}, r"config\.grid\[0\]\.theta = 50: slope angle theta \(degrees\) must be in \(0, 45\)"),
     ({"profile": "huge"}, r"config\.profile = 'huge': profile must be one of smoke, quick, paper"),
     ({"backends": ["yade", "fluent"]}, r"config\.backends\[1\] = 'fluent': backend must be one of yade, liggghts, openfoam"),
-    ({"backends": ["yade", "openfoam"]}, r"backend 'openfoam' is known but not implemented yet"),
     ({"theta_main": 30}, r"config\.theta_main = 30: must be one of the grid angles"),
 ])
 def test_bad_config_is_refused_with_a_clear_message(tree, tmp_path, change, message):

@@ -25,6 +25,10 @@ key = str(int(fig)) if fig.isdigit() else fig
 runs = list(smk.params.runs)
 info = {"figure": fig, "caption": caption, "inputs": runs or list(map(str, smk.input)),
         "status": "ok", "reason": ""}
+if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
+    missing = ("OpenFOAM cross-check: openfoam is not among this config's backends (add it: "
+               "backends: [yade, openfoam]; ~40x the LBM smoke cost, see cases/openfoam/README.md)")
+    key = None
 if key in PP:
     try:
         if fig == "02":

@@ -49,6 +49,12 @@ def backend_argv(backend: str, bed: str, profile: str, theta: str, out: str, res
         argv = exe + ["cases/liggghts/avalanche.py", "--bed", bed, "--profile", profile, "--theta", str(theta),
                       "--out", out]
         return argv + (["--resume"] if resume else [])
+    if backend == "openfoam":
+        # the driver's restart state is DIR/case (it resumes when case/constant/ready exists,
+        # else starts from the bed), not a checkpoint* entry: always pass --resume
+        exe = shlex.split(os.environ.get("IMMERSED_PYTHON", sys.executable))
+        return exe + ["cases/openfoam/avalanche.py", "--bed", bed, "--profile", profile, "--theta", str(theta),
+                      "--out", out, "--resume"]
     raise SystemExit(f"run_backend.py: error: backend {backend!r} is not implemented "
                      f"(no cases/{backend}/avalanche.py driver in the workflow)")
 

@@ -18,7 +18,7 @@ __all__ = [
 KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")
 # Backends whose avalanche run script exists (cases/<backend>/avalanche.py). A known
 # but unimplemented backend in `backends:` is a config error (see workflow/README.md).
-IMPLEMENTED_BACKENDS = ("yade", "liggghts")
+IMPLEMENTED_BACKENDS = ("yade", "liggghts", "openfoam")
 # Files a run writes (SPEC 5); run.json is written last (status done).
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 
@@ -170,7 +170,8 @@ FIGURES = {
     "20": ("a_c vs eps_zx for every theta at the dense nu_0", "dense_all", ""),
     "21": ("<R> vs tan theta with Eq. 42 and its linear approximation", "all", ""),
     "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every backend (same beds)", "backends", ""),
-    "S2": ("OpenFOAM cross-check", "none", "OpenFOAM cross-check not implemented (no OpenFOAM case yet)"),
+    "S2": ("OpenFOAM cross-check: v_x^cm(t), nu(t), p_f(0,t) of every backend on the same beds "
+           "(add openfoam to backends; cases/openfoam/crosscheck.py for single pairs)", "backends", ""),
     "S3": ("LBM fluid solver validation sheet (Poiseuille, Taylor-Green, sphere drag; "
            "postproc.validation_data runs lbmcore, ~1 min)", "none", ""),
 }
