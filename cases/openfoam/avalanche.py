@@ -56,45 +56,30 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
-# the physical parameters this backend uses from the shared (YADE) profile
+# the physical parameters this backend uses from the shared (YADE) run profile
 SHARED = ("H_f_extra_d", "rho_f", "eta", "rho_s", "g", "mu_s", "kn", "gamma_n", "kt_over_kn", "gamma_t",
           "dt_dem", "t_end", "sample_grains", "sample_fluid", "sample_contacts")
-RANGES = {  # parameter: (low, high, inclusive low) -- SI
-    "H_f_extra_d": (0, 1000, False), "rho_f": (0, math.inf, False), "eta": (0, math.inf, False),
-    "rho_s": (0, math.inf, False), "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False),
-    "gamma_n": (0, math.inf, True), "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True),
-    "dt_dem": (0, 1, False), "t_end": (0, 1e3, False), "sample_grains": (0, math.inf, False),
-    "sample_fluid": (0, math.inf, False), "sample_contacts": (0, math.inf, False),
+OF_RANGES = {  # the OpenFOAM parameters (cases/openfoam/run_profiles): (low, high, inclusive low)
     "tile": (1, 10, True), "cells_per_L": (1, 100, True), "dz_d": (0, 100, False), "poisson": (-1, 0.5, False),
-    "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "settle_time": (0, 10, True), "alphaMax": (0, 1, False),
-    "mesh_L_x": (0, math.inf, True), "mesh_L_y": (0, math.inf, True), "mesh_z_top": (0, math.inf, True)}
+    "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "settle_time": (0, 10, True),
+    "alphaMax": (0, 1, False), "mesh_L_x": (0, math.inf, True), "mesh_L_y": (0, math.inf, True),
+    "mesh_z_top": (0, math.inf, True)}
 INTEGER = ("tile", "cells_per_L")
 
 
 def load_profile(name, sets):
+    """The shared run profile (cases/yade/runparams.py: ranges, --set) with this backend's
+    own parameters (cases/openfoam/run_profiles/<name>.yaml) added; returns the SHARED
+    physical parameters and the OpenFOAM ones."""
     import yaml
-    yp, fp = ROOT / "cases" / "yade" / "run_profiles" / f"{name}.yaml", HERE / "run_profiles" / f"{name}.yaml"
-    if not yp.exists() or not fp.exists():
-        known = sorted(set(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
-                       & set(p.stem for p in (ROOT / "cases" / "yade" / "run_profiles").glob("*.yaml")))
+    import runparams
+    fp = HERE / "run_profiles" / f"{name}.yaml"
+    if not fp.exists():
+        known = sorted(set(p.stem for p in (HERE / "run_profiles").glob("*.yaml")) & set(runparams.known_profiles()))
         die(f"--profile = '{name}' is not one of {known}")
-    shared = yaml.safe_load(yp.read_text())
-    P = {k: shared[k] for k in SHARED}
-    P.update(yaml.safe_load(fp.read_text()))
-    for kv in sets:
-        if "=" not in kv:
-            die(f"--set '{kv}' must be KEY=VALUE")
-        k, v = kv.split("=", 1)
-        if k not in P:
-            die(f"--set: unknown parameter '{k}' (known: {', '.join(sorted(P))})")
-        try:
-            P[k] = float(yaml.safe_load(v))
-        except (TypeError, ValueError):
-            die(f"--set {k}={v}: {k} must be a number")
-    for k, (lo, hi, incl) in RANGES.items():
-        v = P[k]
-        if not (isinstance(v, (int, float)) and (v >= lo if incl else v > lo) and v <= hi):
-            die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
+    own = yaml.safe_load(fp.read_text())
+    P = runparams.load(name, sets, die, extra=own, ranges=OF_RANGES)
+    P = {k: P[k] for k in (*SHARED, *own)}
     for k in INTEGER:
         if float(P[k]) != int(P[k]):
             die(f"{k} = {P[k]} must be a whole number")
