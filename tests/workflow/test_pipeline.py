@@ -43,7 +43,9 @@ def test_every_figure_and_the_report_exist(built):
             assert os.path.getsize(base + ext) > 0, base + ext
         info = json.load(open(base + ".json"))
         key = str(int(fig)) if fig.isdigit() else fig
-        assert info["status"] == ("ok" if key in PP else "placeholder"), info
+        # S2 (OpenFOAM cross-check) is a placeholder unless openfoam is among the backends
+        made = key in PP and not (key == "S2" and "openfoam" not in built["cfg"]["backends"])
+        assert info["status"] == ("ok" if made else "placeholder"), info
     rep = open(os.path.join(tree, "results", prof, "report.md")).read()
     for fig in wfutil.FIGURES:
         assert f"figures/fig{fig}.png" in rep

@@ -94,6 +94,15 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
                 hist = (lambda t, nu0=float(n), g=g: synthetic.creep_history(t, nu0, gdot_creep=g))
             synthetic.make_run(d, meta, t_end=t_end, dt=dt, seed=k, noise_v=1e-5, history=hist)
             paths_run += [os.path.join(d, f) for f in wfutil.RUN_FILES]
+    if config.get("repose", {}).get("enabled"):   # dry tilting tests: theta_r = the synthetic truth
+        for n in config["repose"]["nu0"]:
+            d = os.path.join(tree, "results", prof, "repose", f"nu{wfutil.nu_tag(n)}")
+            os.makedirs(d, exist_ok=True)
+            p = os.path.join(d, "repose.json")
+            with open(p, "w") as fh:
+                json.dump({"status": "done", "nu_0": float(n), "theta_r_deg": synthetic.EQ42_TRUTH["theta_r_deg"],
+                           "theta_r_err_deg": 0.5, "synthetic": True}, fh)
+            paths_run.append(p)
     t0 = 1.7e9
     for p in paths_bed:
         os.utime(p, (t0, t0))
