@@ -34,7 +34,6 @@ of grain 1 on grain 2; branch vector l from 1 to 2, periodic-corrected. Bed fram
 floor z = 0 is the fluid's no-slip bottom; the fluid top (constant excess pressure 0) at
 z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
 """
-import argparse
 import glob
 import json
 import math
@@ -58,21 +57,10 @@ def die(msg):
 
 
 # ---------------------------------------------------------------- parameters (as cases/yade/avalanche.py)
-ap = argparse.ArgumentParser(prog="avalanche.py", description=__doc__,
-                             formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
-ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
-ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
-ap.add_argument("--out", required=True, help="run folder")
-ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
-ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint in --out")
-args = ap.parse_args()
+import runparams  # noqa: E402  (cases/yade/runparams.py: CLI, profile + --set + ranges, shared)
 
-import runparams  # noqa: E402  (cases/yade/runparams.py: profile + --set + ranges, shared)
-
+args = runparams.avalanche_args(__doc__, None, die)
 P = runparams.load(args.profile, args.set, die)
-if not 0 <= args.theta < 45:
-    die(f"--theta = {args.theta} must be in [0, 45) degrees")
 if not BIN.exists():
     die(f"no LIGGGHTS driver at {BIN} (build it: make build-inside)")
 

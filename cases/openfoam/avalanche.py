@@ -20,7 +20,6 @@ the YADE backend), the OpenFOAM ones from cases/openfoam/run_profiles/<profile>.
 """
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import re
@@ -45,15 +44,8 @@ def die(msg):
 
 # ---------------------------------------------------------------- parameters
 def parse_args(argv):
-    ap = argparse.ArgumentParser(prog="avalanche.py", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
-    ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
-    ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
-    ap.add_argument("--out", required=True, help="run folder")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
-    ap.add_argument("--resume", action="store_true", help="continue the DPMFoam run in --out")
-    return ap.parse_args(argv)
+    import runparams
+    return runparams.avalanche_args(__doc__, argv, die, resume_help="continue the DPMFoam run in --out")
 
 
 # the physical parameters this backend uses from the shared (YADE) run profile

@@ -27,7 +27,6 @@ Before t = 0 the bed is relaxed dry and untilted under the run's contact law and
 buoyant weight (demscene.relax: the preparation used softer contacts), then all
 velocities are zeroed and the clock reset.
 """
-import argparse
 import json
 import math
 import os
@@ -46,21 +45,10 @@ def die(msg):
 
 
 # ---------------------------------------------------------------- parameters
-ap = argparse.ArgumentParser(prog="avalanche.py", description=__doc__,
-                             formatter_class=argparse.RawDescriptionHelpFormatter)
-ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
-ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
-ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
-ap.add_argument("--out", required=True, help="run folder")
-ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
-ap.add_argument("--resume", action="store_true", help="continue from the last checkpoint in --out")
-args = ap.parse_args(sys.argv[1:])
-
 import runparams  # noqa: E402
 
+args = runparams.avalanche_args(__doc__, sys.argv[1:], die)
 P = runparams.load(args.profile, args.set, die)
-if not 0 <= args.theta < 45:
-    die(f"--theta = {args.theta} must be in [0, 45) degrees")
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402

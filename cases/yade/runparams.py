@@ -7,6 +7,7 @@ documented scalings). `extra` adds script-specific parameters with their default
 the tilting protocol of repose.py); they may be overridden by --set like the others.
 Every error goes through `die(message)` (one line, names the parameter and its range).
 """
+import argparse
 import math
 from pathlib import Path
 
@@ -66,3 +67,20 @@ def load(profile, sets, die, extra=None, ranges=None):
     if P["collision"] not in ("TRT", "BGK"):
         die(f"collision = {P['collision']} must be TRT or BGK")
     return P
+
+
+def avalanche_args(doc, argv, die, resume_help="continue from the last checkpoint in --out"):
+    """The command line every backend's avalanche.py shares (--bed --profile --theta --out
+    --set --resume), parsed from argv; --theta checked to lie in [0, 45) deg."""
+    ap = argparse.ArgumentParser(prog="avalanche.py", description=doc,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
+    ap.add_argument("--profile", default="smoke", help="parameter set: paper, quick or smoke")
+    ap.add_argument("--theta", type=float, required=True, help="tilt angle [deg], 0 <= theta < 45")
+    ap.add_argument("--out", required=True, help="run folder")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a profile parameter")
+    ap.add_argument("--resume", action="store_true", help=resume_help)
+    args = ap.parse_args(argv)
+    if not 0 <= args.theta < 45:
+        die(f"--theta = {args.theta} must be in [0, 45) degrees")
+    return args
