@@ -69,16 +69,16 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     f = pd.read_parquet(a / "fluid_profiles.parquet")
     assert f.t.nunique() == 7 and {"z", "p_f", "ux", "uy", "uz", "solid_fraction"} <= set(f.columns)
 
-    # the same run, killed after its first checkpoint (every 2 wall seconds), then resumed
+    # the same run, killed as soon as its first checkpoint is committed (state.json is written
+    # last, atomically; checkpoints every wall second), then resumed
     b = tmp_path / "b"
     cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
-           str(b), "--set", "t_end=0.006", "--set", "checkpoint_wall_s=2"]
+           str(b), "--set", "t_end=0.006", "--set", "checkpoint_wall_s=1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     for _ in range(600):
         if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
             break
-        time.sleep(0.1)
-    time.sleep(0.5)
+        time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     state = json.loads((b / "checkpoint" / "state.json").read_text())
