@@ -9,7 +9,8 @@ add_library(lbm_core STATIC
   src/sphere_links.cpp
   src/sphere_boundary.cpp
   src/refill.cpp
-  src/bandwidth.cpp)
+  src/bandwidth.cpp
+  src/kernel_isa.cpp)
 target_include_directories(lbm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_features(lbm_core PUBLIC cxx_std_17)
 set_target_properties(lbm_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -19,7 +20,7 @@ if(LBM_NATIVE)
 else()
   target_compile_options(lbm_core PRIVATE -O3 -march=${LBM_MARCH})
 endif()
-target_compile_options(lbm_core PRIVATE -Wall -Wextra)
+target_compile_options(lbm_core PRIVATE -Wall -Wextra -Wno-psabi)
 
 if(LBM_BUILD_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)

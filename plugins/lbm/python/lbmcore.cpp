@@ -63,6 +63,12 @@ PYBIND11_MODULE(lbmcore, m) {
   m.doc() = "LBM fluid core (D3Q19, TRT/BGK, Guo forcing, moving spheres), SI units";
   m.attr("__version__") = LBMCORE_VERSION;
   m.def(
+      "kernel_isa", []() { return kernel_isa_name(kernel_isa()); },
+      "Instruction set of the bulk kernel chosen at run time (widest supported; env LBM_ISA = v2/v3/v4 caps it).");
+  m.def(
+      "kernel_isa_best", []() { return kernel_isa_name(kernel_isa_best()); },
+      "Widest instruction set of the bulk kernel this CPU supports.");
+  m.def(
       "bandwidth_test",
       [](std::size_t n_nodes, int threads, int repeats, const std::string& pattern) {
         if (pattern != "kernel" && pattern != "stream" && pattern != "inplace")

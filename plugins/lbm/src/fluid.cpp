@@ -173,6 +173,7 @@ void Fluid::build_faces() {
 }
 
 void Fluid::build_kernel() {
+  kernel_isa();  // an invalid LBM_ISA is reported here, at setup
   const bool forced = accel_lat_[0] != 0.0 || accel_lat_[1] != 0.0 || accel_lat_[2] != 0.0;
   ForcingGuo fg;
   fg.ax = accel_lat_[0];
@@ -214,7 +215,8 @@ std::string Fluid::startup_log() const {
   const double c = units_.lattice_speed();
   o << "lbm: D3Q19, " << (p_.collision == Collision::TRT ? "TRT" : "BGK");
   if (p_.collision == Collision::TRT) o << " (Lambda = " << p_.magic << ", omega- = " << omega_minus_ << ")";
-  o << ", Guo forcing, in-place AA streaming (one copy of the populations), " << omp_get_max_threads() << " OpenMP threads\n";
+  o << ", Guo forcing, in-place AA streaming (one copy of the populations), " << omp_get_max_threads() << " OpenMP threads, kernel "
+    << kernel_isa_name(kernel_isa()) << "\n";
   o << "lbm: lattice " << g_.nx << " x " << g_.ny << " x " << g_.nz << " nodes = " << g_.nx * p_.dx << " x "
     << g_.ny * p_.dx << " x " << g_.nz * p_.dx << " m; dx = " << p_.dx << " m, dt = " << p_.dt
     << " s, lattice speed c = dx/dt = " << c << " m/s\n";

@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "lbm/d3q19.hpp"
+#include "lbm/kernel_isa.hpp"
 #include "lbm/lattice.hpp"
 
 namespace lbm {
@@ -24,20 +25,15 @@ struct KernelStats {
 };
 
 namespace detail {
-// Explicit SIMD with GCC vector extensions: VL nodes per vector, the width of the target ISA
-// (AVX-512: 8, AVX: 4, else 2 = SSE2); the arithmetic per lane is the scalar code's (same
-// collision template), the tail of a row runs the scalar instantiation.
-#if defined(LBM_VECTOR_LANES)  // override (benchmarks): 2, 4 or 8
-constexpr int kVL = LBM_VECTOR_LANES;
-#elif defined(__AVX512F__)
-constexpr int kVL = 8;
-#elif defined(__AVX__)
-constexpr int kVL = 4;
-#else
-constexpr int kVL = 2;
-#endif
-typedef double vd __attribute__((vector_size(8 * kVL)));
-typedef long long vl __attribute__((vector_size(8 * kVL)));
+// Explicit SIMD with GCC vector extensions: VL nodes per vector (template parameter; the
+// instruction set is chosen at run time, kernel_isa.hpp: AVX-512 8, AVX2 4, SSE 2); the
+// arithmetic per lane is the scalar code's (same collision template), the tail of a row runs
+// the scalar instantiation.
+template <int VL>
+struct Vec {
+  typedef double vd __attribute__((vector_size(8 * VL)));
+  typedef long long vl __attribute__((vector_size(8 * VL)));
+};
 
 template <class T>
 LBM_INLINE T load(const double* p) {
@@ -90,8 +86,10 @@ LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const st
     mx = u2 > mx ? u2 : mx;
     nb += !(u2 <= abort_u2);
   } else {
+    constexpr int VL = int(sizeof(T) / sizeof(double));
+    typedef typename Vec<VL>::vl vl;
     vl mi;
-    for (int l = 0; l < kVL; ++l) mi[l] = m[i + l];
+    for (int l = 0; l < VL; ++l) mi[l] = m[i + l];
     const vl fl = mi != 0;  // -1 = fluid lane
     static_for<Q>([&](auto Qc) {
       constexpr int q = decltype(Qc)::value;
@@ -100,14 +98,15 @@ LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const st
     const T u2 = fl ? T(ux * ux + uy * uy + uz * uz) : splat<T>(0.0);
     mx = u2 > mx ? u2 : mx;
     const vl ok = u2 <= abort_u2;  // false for NaN
-    for (int l = 0; l < kVL; ++l) nb += ok[l] == 0;
+    for (int l = 0; l < VL; ++l) nb += ok[l] == 0;
   }
 }
 
-template <class Coll, class Forcing>
-inline void collide_row(const double* const* s_in, double* const* d_in, const std::uint8_t* __restrict__ m, int nx,
-                        const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
+template <int VL, class Coll, class Forcing>
+LBM_INLINE void collide_row(const double* const* s_in, double* const* d_in, const std::uint8_t* __restrict__ m, int nx,
+                            const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
   using namespace d3q19;
+  typedef typename Vec<VL>::vd vd;
   const double* s[Q];
   double* d[Q];
   for (int q = 0; q < Q; ++q) {
@@ -118,22 +117,61 @@ inline void collide_row(const double* const* s_in, double* const* d_in, const st
   double mx = maxu2;
   long nb = nbad;
   int i = 0;
-  for (; i + kVL <= nx; i += kVL) collide_nodes<vd>(s, d, m, i, col, frc, abort_u2, mxv, nb);
+  for (; i + VL <= nx; i += VL) collide_nodes<vd>(s, d, m, i, col, frc, abort_u2, mxv, nb);
   for (; i < nx; ++i) collide_nodes<double>(s, d, m, i, col, frc, abort_u2, mx, nb);
-  for (int l = 0; l < kVL; ++l) mx = mxv[l] > mx ? mxv[l] : mx;
+  for (int l = 0; l < VL; ++l) mx = mxv[l] > mx ? mxv[l] : mx;
   maxu2 = mx;
   nbad = nb;
+}
+
+// One z layer of the kernel (all rows j); soff/doff: read/write offsets per direction.
+struct LayerArgs {
+  double* F;
+  const std::uint8_t* mask;
+  const long* soff;
+  const long* doff;
+  const Geometry* g;
+  double abort_u2;
+};
+template <int VL, class Coll, class Forcing>
+LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, double& maxu2, long& nbad) {
+  using namespace d3q19;
+  for (int j = 0; j < a.g->ny; ++j) {
+    const long base = long(a.g->idx(0, j, k));
+    const double* s[Q];
+    double* d[Q];
+    for (int q = 0; q < Q; ++q) {
+      s[q] = a.F + base + a.soff[q];
+      d[q] = a.F + base + a.doff[q];
+    }
+    collide_row<VL>(s, d, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
+  }
+}
+// The layer kernel compiled for each instruction set (function attributes, not -march, so
+// that nothing else of the library uses the wider instructions). x86-64-v2 is the baseline.
+template <class Coll, class Forcing>
+__attribute__((target("arch=x86-64-v4"))) void layer_v4(const LayerArgs& a, const Coll& col, const Forcing& frc,
+                                                         int k, double& maxu2, long& nbad) {
+  layer<8>(a, col, frc, k, maxu2, nbad);
+}
+template <class Coll, class Forcing>
+__attribute__((target("arch=x86-64-v3"))) void layer_v3(const LayerArgs& a, const Coll& col, const Forcing& frc,
+                                                         int k, double& maxu2, long& nbad) {
+  layer<4>(a, col, frc, k, maxu2, nbad);
+}
+template <class Coll, class Forcing>
+void layer_v2(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, double& maxu2, long& nbad) {
+  layer<2>(a, col, frc, k, maxu2, nbad);
 }
 }  // namespace detail
 
 // Layers are dealt to the threads in static chunks of kLayerChunk (lattice.hpp; balances
 // boundary work concentrated in a bed, same as the first touch of the populations).
+// The instruction set is the one kernel_isa() chose (once per process).
 template <class Coll, class Forcing>
 KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, double abort_u2) {
   using namespace d3q19;
   const Geometry& g = L.g;
-  double* F = L.fA.data();
-  const std::uint8_t* __restrict__ mask = L.fluid.data();
   const long N = long(g.N);
   const bool streaming = L.swapped;
   long soff[Q], doff[Q];  // read / write offsets relative to the node index
@@ -141,21 +179,16 @@ KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, doub
     soff[q] = streaming ? opp[q] * N - g.off[q] : q * N;
     doff[q] = streaming ? q * N + g.off[q] : opp[q] * N;
   }
+  const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, doff, &g, abort_u2};
+  typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, double&, long&);
+  const KernelIsa isa = kernel_isa();
+  const LayerFn fn = isa == KernelIsa::V4   ? &detail::layer_v4<Coll, Forcing>
+                     : isa == KernelIsa::V3 ? &detail::layer_v3<Coll, Forcing>
+                                            : &detail::layer_v2<Coll, Forcing>;
   double maxu2 = 0.0;
   long nbad = 0;
 #pragma omp parallel for schedule(static, kLayerChunk) reduction(max : maxu2) reduction(+ : nbad) if (g.interior() >= 32768)
-  for (int k = 0; k < g.nz; ++k) {
-    for (int j = 0; j < g.ny; ++j) {
-      const long base = long(g.idx(0, j, k));
-      const double* s[Q];
-      double* d[Q];
-      for (int q = 0; q < Q; ++q) {
-        s[q] = F + base + soff[q];
-        d[q] = F + base + doff[q];
-      }
-      detail::collide_row(s, d, mask + base, g.nx, col, frc, abort_u2, maxu2, nbad);
-    }
-  }
+  for (int k = 0; k < g.nz; ++k) fn(a, col, frc, k, maxu2, nbad);
   KernelStats st;
   st.max_u2 = maxu2;
   st.n_bad = nbad;
