@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lbm/d3q19.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/particles.hpp"
 #include "lbm/sphere_links.hpp"
@@ -17,6 +18,14 @@ namespace lbm {
 // row (j,k) write only their own pull slots and read only fluid-node populations, which no
 // link writes; both AA layouts): per-thread sums, reduced in thread order.
 struct SphereLinkRows {
+  struct Tab {  // per direction q: offsets of the node / slots, c_q, |c_q|^2, weights
+    long off[d3q19::Q], post[d3q19::Q], postb[d3q19::Q], pullb[d3q19::Q];
+    double cx[d3q19::Q], cy[d3q19::Q], cz[d3q19::Q], cc[d3q19::Q], icc[d3q19::Q], w6[d3q19::Q], w2[d3q19::Q];
+  };
+  struct SoA {  // the spheres, lattice units, one array per component (in the work buffer)
+    const double *x = nullptr, *y = nullptr, *z = nullptr, *r2 = nullptr;
+    const double *vx = nullptr, *vy = nullptr, *vz = nullptr, *wx = nullptr, *wy = nullptr, *wz = nullptr;
+  };
   struct Ctx {
     double* f = nullptr;
     const std::int32_t* own = nullptr;
@@ -28,11 +37,15 @@ struct SphereLinkRows {
     Slots slots;  // AA layout of the populations at the time of setup
     bool per[3] = {false, false, false};
     double Ln[3] = {1, 1, 1}, iLn[3] = {1, 1, 1}, hL[3] = {0.5, 0.5, 0.5};
+    Tab tab;
+    SoA soa;
+    bool prefetch = true;
   } c;
+  void (*row_fn)(const Ctx&, int, int, double*) = nullptr;  // per instruction set (kernel_isa)
   std::size_t ns = 0;
   int nt = 1;
   bool active = false;
-  double* work = nullptr;  // nt x (6 ns + 8): Fx Fy Fz Tx Ty Tz per sphere, then padding
+  double* work = nullptr;  // nt x (6 ns + 8): Fx Fy Fz Tx Ty Tz per sphere, then padding; then the SoA
 
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
              std::vector<double>& work_, int nthreads);
