@@ -35,27 +35,36 @@ class PeriodicAxis final : public FaceBoundary {
     double* f = L.fA.data();
     const bool sw = L.swapped;
     const std::size_t N = g.N;
-#pragma omp parallel for schedule(static) if (n1 * n2 >= 4096)
-    for (int v2 = -1; v2 <= n2; ++v2) {
-      for (int v1 = -1; v1 <= n1; ++v1) {
-        int lo[3], lo_in[3], hi[3], hi_in[3];
-        lo[t1] = lo_in[t1] = hi[t1] = hi_in[t1] = v1;
-        lo[t2] = lo_in[t2] = hi[t2] = hi_in[t2] = v2;
-        lo[a] = -1;  // ghost planes and the interior planes they mirror
-        hi_in[a] = n - 1;
-        hi[a] = n;
-        lo_in[a] = 0;
-        const std::size_t glo = g.idx(lo[0], lo[1], lo[2]), ihi = g.idx(hi_in[0], hi_in[1], hi_in[2]);
-        const std::size_t ghi = g.idx(hi[0], hi[1], hi[2]), ilo = g.idx(lo_in[0], lo_in[1], lo_in[2]);
-        if (sw) {
-          // f*_q (q up) of the plane n-1 -> ghost plane -1, stored in slot qbar
-          for (int q : up_) f[d3q19::opp[q] * N + glo] = f[d3q19::opp[q] * N + ihi];
-          for (int q : down_) f[d3q19::opp[q] * N + ghi] = f[d3q19::opp[q] * N + ilo];
-        } else {
-          // f*_q (q up) pushed from the plane n-1 into the ghost plane n -> plane 0, slot q
-          for (int q : up_) f[q * N + ilo] = f[q * N + ghi];
-          for (int q : down_) f[q * N + ihi] = f[q * N + glo];
-        }
+    const long s1 = g.stride(t1);
+    const long span = long(g.stride(a)) * (n + 1);  // ghost plane -1 -> interior plane n-1 (or n -> 0)
+    // One direction at a time, rows in order: every copy is a constant-stride stream in one
+    // array (the hardware prefetcher follows it; per row all 10 arrays were a scattered miss
+    // each). The copies of one axis are independent (distinct slots), so the order is free.
+#pragma omp parallel if (n1 * n2 >= 4096)
+    for (int u = 0; u < int(up_.size() + down_.size()); ++u) {
+      const bool up = u < int(up_.size());
+      const int q = up ? up_[u] : down_[u - up_.size()];
+      // (src, dst) offsets relative to the low ghost node glo of a line along the axis
+      long src, dst;
+      if (sw) {
+        // f*_q (q up) of plane n-1 -> ghost plane -1 (slot qbar); q down: plane 0 -> ghost n
+        const long sl = long(d3q19::opp[q]) * long(N);
+        src = sl + (up ? span - long(g.stride(a)) : long(g.stride(a)));
+        dst = sl + (up ? 0 : span);
+      } else {
+        // f*_q pushed into ghost plane n (q up) -> plane 0, slot q; q down: ghost -1 -> plane n-1
+        const long sl = long(q) * long(N);
+        src = sl + (up ? span : 0);
+        dst = sl + (up ? long(g.stride(a)) : span - long(g.stride(a)));
+      }
+#pragma omp for schedule(static) nowait
+      for (int v2 = -1; v2 <= n2; ++v2) {
+        int lo[3];
+        lo[a] = -1;
+        lo[t1] = -1;
+        lo[t2] = v2;
+        double* row = f + g.idx(lo[0], lo[1], lo[2]);
+        for (int v1 = 0; v1 <= n1 + 1; ++v1) row[dst + v1 * s1] = row[src + v1 * s1];
       }
     }
   }

@@ -79,6 +79,7 @@ struct Geometry {
     return std::size_t(i + 1) + std::size_t(PX) * (std::size_t(j + 1) + std::size_t(PY) * std::size_t(k + 1));
   }
   int n(int axis) const { return axis == 0 ? nx : (axis == 1 ? ny : nz); }
+  long stride(int axis) const { return axis == 0 ? 1 : (axis == 1 ? long(PX) : long(PX) * PY); }  // padded index step
   std::size_t interior() const { return std::size_t(nx) * ny * nz; }
   // Wrap coordinate along a periodic axis; returns false if outside a non-periodic axis.
   bool wrap(int axis, int& v) const {
