@@ -262,8 +262,10 @@ if os.environ.get("DISPLAY") and not yade_runtime.opts.nogui:
         pass
 
 t_run0 = time.time()
+fluid0, coupling0 = fluid.timeFluid, fluid.timeCoupling   # saved with the scene: a resumed run starts > 0
 O.run(max(0, n_end - O.iter), True)
 wall_run = time.time() - t_run0
+time_fluid, time_coupling = fluid.timeFluid - fluid0, fluid.timeCoupling - coupling0
 
 # final sample at t_end, then assemble the outputs: parts (checkpointed) + the rest
 take_samples(O.iter)
@@ -290,9 +292,9 @@ run = {
                                    "(cases/yade/demscene.py relax); then all velocities zeroed and t = 0"}},
     "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
     "wall_time_s": wall_before + wall_run,
-    "wall_split_s": {"total": wall_run, "fluid": fluid.timeFluid, "coupling": fluid.timeCoupling,
+    "wall_split_s": {"total": wall_run, "fluid": time_fluid, "coupling": time_coupling,
                      "output": time_output,
-                     "dem": wall_run - fluid.timeFluid - fluid.timeCoupling - time_output,
+                     "dem": wall_run - time_fluid - time_coupling - time_output,
                      "note": "this process only (a resumed run counts from its restart)"},
     "wall_per_simulated_s": wall_run / max(O.time - start_time, 1e-300),
     "resumed": bool(resume),

@@ -86,7 +86,11 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     assert not (b / "run.json").exists()
     p = run(bed, b, "--set", "t_end=0.006", "--resume")
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
-    assert json.loads((b / "run.json").read_text())["resumed"] is True
+    rb = json.loads((b / "run.json").read_text())
+    assert rb["resumed"] is True
+    # the cost split counts this process only (the engine's timers are saved with the scene)
+    ws = rb["wall_split_s"]
+    assert 0 <= ws["fluid"] <= ws["total"] and ws["dem"] >= 0, ws
     # Same rows, same order, same sample times. Values: positions agree to round-off
     # (measured 6e-17 m); velocities to ~2e-9 m/s, fluid pressure to 5e-11 Pa (1e-11
     # relative). After O.load the collider rebuilds its lists and interactions are visited
