@@ -2,6 +2,7 @@
 #   snakemake -c2 --configfile workflow/config/quick.yaml          (local)
 #   snakemake --profile workflow/profiles/slurm --configfile workflow/config/paper.yaml
 # Documentation: workflow/README.md. Outputs: results/{profile}/...
+import glob
 import os
 import re
 import shutil
@@ -27,6 +28,10 @@ BACKENDS = config["backends"]
 GRID = wfutil.grid(config)
 FIGS = wfutil.figure_list(config)
 R = f"results/{PROFILE}"
+# The analysis is code: the jobs that run postproc (analyse_run, model_fit, figure) take its
+# sources as inputs, so changing postproc reruns exactly those (and never a DEM/LBM run).
+POSTPROC_CODE = sorted(os.path.relpath(p, workflow.basedir) for p in
+                       glob.glob(os.path.join(workflow.basedir, "postproc", "**", "*.py"), recursive=True))
 DEPLOY_APPTAINER = "apptainer" in str(workflow.deployment_settings.deployment_method).lower()
 
 # Jobs run in the Apptainer image with --sdm apptainer (the SLURM profile). Snakemake

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import model
 
-__all__ = ["FitResult", "fit_curve", "fit_linear", "fit_peak_dilatancy", "fit_R_line",
+__all__ = ["FitResult", "fit_curve", "fit_linear", "fit_peak_dilatancy", "fit_R_line", "fit_R_lines",
            "fit_tc", "fit_tc_eps", "fit_mu_star_theta", "fit_trigger_scaling",
            "fit_trigger_prefactor", "fit_R_theta"]
 
@@ -141,6 +141,37 @@ def fit_R_line(nu0, tan_theta_over_R, nu_star, sigma=None) -> FitResult:
     x = np.asarray(nu0, float) - nu_star
     lin = fit_linear(x, tan_theta_over_R, sigma)
     return FitResult(["ab", "mu_star"], lin.values, lin.cov, lin.rss, lin.dof)
+
+
+def fit_R_lines(theta_deg, nu0, tan_theta_over_R, nu_star, sigma=None) -> FitResult:
+    """Eq. 28 over several angles at once: tan(theta)/<R> = mu*(theta) + (a b)(nu_0 - nu*),
+    one mu* per angle and ONE slope a b (a and b are material constants, only mu* depends on
+    theta), exact linear least squares. An angle with a single run still gets its mu* as
+    long as some angle has two packing fractions (the slope is shared). Names: "ab", then
+    "mu_star_th<theta:g>" per angle in increasing theta (FitResult.extra["angles"] lists them).
+    Raises ValueError if the slope is not determined (no angle with two distinct nu_0)."""
+    th = np.asarray(theta_deg, float)
+    x = np.asarray(nu0, float) - nu_star
+    y = np.asarray(tan_theta_over_R, float)
+    angles = sorted(set(th.tolist()))
+    X = np.zeros((len(y), 1 + len(angles)))
+    X[:, 0] = x
+    for k, a in enumerate(angles):
+        X[th == a, 1 + k] = 1.0
+    if np.linalg.matrix_rank(X) < X.shape[1]:
+        raise ValueError("Eq. 28: the common slope a b needs two packing fractions at one angle at least")
+    w = np.ones_like(y) if sigma is None else 1.0 / np.asarray(sigma, float) ** 2
+    A = X.T @ (X * w[:, None])
+    p = np.linalg.solve(A, X.T @ (w * y))
+    rss = float(np.sum(w * (y - X @ p) ** 2))
+    dof = len(y) - X.shape[1]
+    cov = np.linalg.inv(A)
+    if sigma is None:
+        cov = cov * (rss / dof if dof > 0 else np.nan)
+    names = ["ab"] + [f"mu_star_th{a:g}" for a in angles]
+    r = FitResult(names, p, cov, rss, dof)
+    r.extra_angles = angles
+    return r
 
 
 def fit_tc(t, nu, nu0, law: str = "linear", sigma=None) -> FitResult:

@@ -8,9 +8,11 @@ run_table(runs): one row per run (nu_0, theta_deg, dilating, tan_psi_plus, t_tri
 model_fits(tab): the fitted constants, every one from the data:
   a, nu*      Eq. 13 on the dilating runs of every angle (tan psi+ does not depend on
               theta in the model), as fig13 does at one angle;
-  mu*(theta), (ab)(theta)   Eq. 28, tan theta/<R> = mu* + ab (nu_0 - nu*), per angle
-              with >= 2 dilating runs with a finite <R>;
-  ab          mean of (ab)(theta) over those angles (the model has one b);
+  mu*(theta), ab   Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over
+              every angle with one mu* per angle and ONE slope ab (a and b are material
+              constants; fits.fit_R_lines): an angle with a single dilating run with a finite
+              <R> gets its mu* as soon as one angle has two (ab_theta[th] = ab, kept for
+              the per-angle lines of fig 14);
   s, theta_r  Eq. 41 over the angles: theta_r given (dry tilting test) -> s and
               mu*(theta_r) fitted; else mu*(theta_r) = tan theta_r and s, theta_r fitted;
   eps_zx_trig_mean  mean failure strain of the dilating runs.
@@ -69,16 +71,18 @@ def _model_fits(tab, theta_r_deg):
                                    float(e.std(ddof=1) / np.sqrt(len(e))) if len(e) > 1 else np.nan)
     nu_star = out["nu_star"][0]
     if np.isfinite(nu_star):
-        for th, g in dil.groupby("theta_deg"):
-            g = g[np.isfinite(g["R_mean"]) & (g["R_mean"] > 0)]
-            if g["nu_0"].nunique() < 2:
-                continue
-            f = fits.fit_R_line(g["nu_0"], np.tan(np.deg2rad(th)) / g["R_mean"], nu_star)
-            out["mu_star"][float(th)] = _val(f, "mu_star")
-            out["ab_theta"][float(th)] = _val(f, "ab")
-    if out["ab_theta"]:
-        ab = np.array([v for v, _ in out["ab_theta"].values()])
-        out["ab"] = (float(ab.mean()), float(ab.std(ddof=1) / np.sqrt(len(ab))) if len(ab) > 1 else np.nan)
+        # Eq. 28 over every angle with one common slope a b (fits.fit_R_lines)
+        g = dil[np.isfinite(dil["R_mean"]) & (dil["R_mean"] > 0)]
+        try:
+            f = fits.fit_R_lines(g["theta_deg"], g["nu_0"], np.tan(np.deg2rad(g["theta_deg"])) / g["R_mean"],
+                                 nu_star)
+        except ValueError as e:
+            out["notes"].append(str(e))
+        else:
+            out["ab"] = _val(f, "ab")
+            for th in f.extra_angles:
+                out["mu_star"][float(th)] = _val(f, f"mu_star_th{th:g}")
+                out["ab_theta"][float(th)] = out["ab"]
     ths = sorted(out["mu_star"])
     if len(ths) >= 2:
         f = fits.fit_mu_star_theta(ths, [out["mu_star"][t][0] for t in ths], theta_r_deg)

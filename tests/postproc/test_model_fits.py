@@ -120,6 +120,28 @@ def test_fit_R_line():
     _within(r, "ab", 0.6)
 
 
+def test_fit_R_lines_common_slope():
+    # three angles with their own mu*, one slope ab; the 24 and 28 deg angles have ONE run
+    # each (as in the quick grid) and still get their mu* from the shared slope
+    rng = np.random.default_rng(5)
+    mu = {24.0: 0.38, 26.0: 0.42, 28.0: 0.47}
+    th = np.array([26.0] * 5 + [24.0, 28.0])
+    nu0 = np.array([0.58, 0.59, 0.60, 0.61, 0.63, 0.63, 0.63])
+    y = np.array([mu[t] for t in th]) + 0.6 * (nu0 - 0.575) + 0.002 * rng.normal(size=th.size)
+    r = fits.fit_R_lines(th, nu0, y, 0.575, sigma=np.full(th.size, 0.002))  # absolute errors (3 dof only)
+    assert r.extra_angles == [24.0, 26.0, 28.0] and r.dof == 3
+    _within(r, "ab", 0.6)
+    for t, m in mu.items():
+        _within(r, f"mu_star_th{t:g}", m)
+    # exact data: exact constants
+    y0 = np.array([mu[t] for t in th]) + 0.6 * (nu0 - 0.575)
+    r0 = fits.fit_R_lines(th, nu0, y0, 0.575)
+    assert r0["ab"] == pytest.approx(0.6, rel=1e-10) and r0["mu_star_th28"] == pytest.approx(0.47, rel=1e-10)
+    # no angle with two packing fractions: the slope is not determined
+    with pytest.raises(ValueError, match="two packing fractions"):
+        fits.fit_R_lines([24.0, 28.0], [0.61, 0.63], [0.5, 0.6], 0.575)
+
+
 @pytest.mark.parametrize("law", ["linear", "exact"])
 def test_fit_tc(law):
     rng = np.random.default_rng(3)

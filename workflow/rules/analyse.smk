@@ -9,6 +9,7 @@ def run_inputs(backend, nu0, theta):
 rule analyse_run:
     input:
         lambda wc: run_inputs(wc.backend, wc.nu0, wc.theta),
+        code=POSTPROC_CODE,
     output:
         json="results/{profile}/analysis/{backend}/nu{nu0}_th{theta}.json",
         ts="results/{profile}/analysis/{backend}/nu{nu0}_th{theta}.ts.csv",

@@ -18,6 +18,7 @@ def figure_inputs(wc):
 rule figure:
     input:
         figure_inputs,
+        code=POSTPROC_CODE,
     output:
         multiext("results/{profile}/figures/fig{fig}", ".pdf", ".png", ".csv", ".json"),
     params:

@@ -7,6 +7,7 @@ rule model_fit:
         runs=lambda wc: [f"results/{wc.profile}/analysis/{wc.backend}/nu{n}_th{t}.json" for n, t in GRID],
         repose=lambda wc: [f"results/{wc.profile}/repose/nu{wfutil.nu_tag(v)}/repose.json"
                            for v in config["repose"].get("nu0", [])] if config["repose"]["enabled"] else [],
+        code=POSTPROC_CODE,
     output:
         "results/{profile}/analysis/{backend}/constants.json",
     params:

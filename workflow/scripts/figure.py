@@ -23,7 +23,8 @@ caption, sel, missing = wfutil.FIGURES[fig]
 out_base = str(smk.output[0])[: -len(".pdf")]
 key = str(int(fig)) if fig.isdigit() else fig
 runs = list(smk.params.runs)
-info = {"figure": fig, "caption": caption, "inputs": runs or list(map(str, smk.input)),
+data_inputs = [str(p) for p in smk.input if str(p) not in set(map(str, smk.input.code))]   # not the postproc sources
+info = {"figure": fig, "caption": caption, "inputs": runs or data_inputs,
         "status": "ok", "reason": ""}
 if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
     missing = ("OpenFOAM cross-check: openfoam is not among this config's backends (add it: "
@@ -32,11 +33,11 @@ if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
 if key in PP:
     try:
         if fig == "02":
-            PP[key](str(smk.input[0]), out_base)
+            PP[key](data_inputs[0], out_base)
         elif fig == "04":
             PP[key](runs[0], runs[1], out_base)
         elif fig == "21":   # theta_r of the dry tilting tests when the workflow ran them (as model_fit)
-            rep = [json.load(open(p))["theta_r_deg"] for p in map(str, smk.input) if p.endswith("repose.json")]
+            rep = [json.load(open(p))["theta_r_deg"] for p in data_inputs if p.endswith("repose.json")]
             PP[key](runs, out_base, theta_r_deg=sum(rep) / len(rep) if rep else None)
         else:
             PP[key](runs, out_base)
@@ -45,9 +46,9 @@ if key in PP:
         if smk.config.get("figure_errors", "placeholder") == "fail":   # not a param: no rerun trigger
             raise
         info |= {"status": "error", "reason": f"could not be made from these runs: {type(e).__name__}: {e}"}
-        placeholder.make(out_base, fig, caption, info["reason"], smk.input, status="error")
+        placeholder.make(out_base, fig, caption, info["reason"], data_inputs, status="error")
 else:
     info |= {"status": "placeholder", "reason": missing}
-    placeholder.make(out_base, fig, caption, missing, smk.input)
+    placeholder.make(out_base, fig, caption, missing, data_inputs)
 wfutil.write_json(str(smk.output[3]), info)
 print("figure:", info)

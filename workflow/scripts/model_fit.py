@@ -3,8 +3,9 @@ from the per-run analysis JSONs (+ the dry tilting tests when enabled). Every co
 is {value, err, n, method, note}; a constant the grid cannot support is null with a
 note saying why (e.g. one angle only -> no s, theta_r). Fits: postproc.fits.
 
-  a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), dilating runs at theta_main
-  mu_star(th)  Eq. 28, tan theta/<R> = mu* + ab (nu_0 - nu*), dilating runs per angle
+  a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), the dilating runs of every angle
+  mu_star(th)  Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over every angle
+  ab           with one mu* per angle and a common slope ab (fits.fit_R_lines)
   s, theta_r   Eq. 41 over the angles; theta_r from repose.json (mean) when present,
                else fitted with mu*(theta_r) = tan theta_r
   eps_zx_trig  mean failure strain (mean +- standard error) over the dilating runs
@@ -38,34 +39,48 @@ def fin(*xs):
 
 
 dil = [r for r in runs if r["dilating"] and fin(r["tan_psi_max"])]
-dil_main = [r for r in dil if abs(r["theta_deg"] - theta_main) < 1e-6]
 
-# a, nu* (Eq. 13)
-if len(dil_main) >= 2:
-    f = fits.fit_peak_dilatancy([r["nu_0"] for r in dil_main], [r["tan_psi_max"] for r in dil_main])
+# a, nu* (Eq. 13; tan psi+ does not depend on theta in the model: the dilating runs of every
+# angle, as the figures do, postproc/figures/_runtable.py)
+if len({r["nu_0"] for r in dil}) >= 2:
+    f = fits.fit_peak_dilatancy([r["nu_0"] for r in dil], [r["tan_psi_max"] for r in dil])
     note = "" if f.dof > 0 else "2 points: exact line, no error"
-    const("a", f["a"], f.err("a") if f.dof > 0 else None, len(dil_main), "Eq. 13 fit", note)
-    const("nu_star", f["nu_star"], f.err("nu_star") if f.dof > 0 else None, len(dil_main),
-          "Eq. 13 fit", note)
+    const("a", f["a"], f.err("a") if f.dof > 0 else None, len(dil), "Eq. 13 fit, every angle", note)
+    const("nu_star", f["nu_star"], f.err("nu_star") if f.dof > 0 else None, len(dil),
+          "Eq. 13 fit, every angle", note)
 else:
     for k in ("a", "nu_star"):
-        const(k, n=len(dil_main), method="Eq. 13 fit",
-              note=f"needs >= 2 dilating runs at theta = {theta_main:g} (has {len(dil_main)})")
+        const(k, n=len(dil), method="Eq. 13 fit",
+              note=f"needs dilating runs at >= 2 packing fractions (has {len(dil)} runs)")
 
-# mu*(theta) per angle (Eq. 28), needs nu*
+# mu*(theta) per angle and the common slope ab (Eq. 28, one fit over every angle), needs nu*
 mu = {}
 nu_star = C["nu_star"]["value"]
-for th in sorted({r["theta_deg"] for r in runs}):
-    rs = [r for r in dil if abs(r["theta_deg"] - th) < 1e-6 and fin(r["R_mean"]) and r["R_mean"] > 0]
-    key = f"mu_star_th{th:g}"
-    if nu_star is None or len(rs) < 2:
-        const(key, n=len(rs), method="Eq. 28 fit",
-              note="needs nu* and >= 2 dilating runs with <R> at this angle")
-        continue
-    y = [np.tan(np.deg2rad(th)) / r["R_mean"] for r in rs]
-    f = fits.fit_R_line([r["nu_0"] for r in rs], y, nu_star)
-    const(key, f["mu_star"], f.err("mu_star") if f.dof > 0 else None, len(rs), "Eq. 28 fit")
-    mu[th] = f["mu_star"]
+rs = [r for r in dil if fin(r["R_mean"]) and r["R_mean"] > 0]
+angles = sorted({r["theta_deg"] for r in runs})
+f = None
+if nu_star is not None and rs:
+    try:
+        f = fits.fit_R_lines([r["theta_deg"] for r in rs], [r["nu_0"] for r in rs],
+                             [np.tan(np.deg2rad(r["theta_deg"])) / r["R_mean"] for r in rs], nu_star)
+    except ValueError as e:
+        why = str(e)
+else:
+    why = "needs nu* and dilating runs with <R>"
+if f is not None:
+    err = (lambda k: f.err(k)) if f.dof > 0 else (lambda k: None)
+    const("ab", f["ab"], err("ab"), len(rs), "Eq. 28 fit over every angle (common slope)",
+          "" if f.dof > 0 else "no dof left: no error")
+    for th in f.extra_angles:
+        mu[th] = f[f"mu_star_th{th:g}"]
+        n = sum(abs(r["theta_deg"] - th) < 1e-6 for r in rs)
+        const(f"mu_star_th{th:g}", mu[th], err(f"mu_star_th{th:g}"), n, "Eq. 28 fit (common slope ab)")
+else:
+    const("ab", n=len(rs), method="Eq. 28 fit over every angle", note=why)
+for th in angles:
+    if th not in mu:
+        const(f"mu_star_th{th:g}", n=0, method="Eq. 28 fit (common slope ab)",
+              note="no dilating run with <R> at this angle" if f is not None else why)
 
 # theta_r, s (Eq. 41)
 rep = [json.load(open(p))["theta_r_deg"] for p in smk.input.repose]

@@ -17,6 +17,7 @@ here = os.path.dirname(out)
 CONSTANTS = [  # key, symbol, meaning
     ("a", "a", "peak dilatancy slope, tan psi+ = a (nu_0 - nu*) (Eq. 13)"),
     ("nu_star", "nu*", "critical packing fraction of Eq. 13"),
+    ("ab", "a b", "slope of tan theta/<R> vs nu_0 - nu*, common to every angle (Eq. 28)"),
     ("s", "s", "slope of mu*(theta) (Eq. 41)"),
     ("mu_star_r", "mu*(theta_r)", "mu* at the angle of repose (Eq. 41)"),
     ("theta_r_deg", "theta_r (deg)", "angle of repose (dry tilting test, else Eq. 41 fit)"),
@@ -61,7 +62,7 @@ L += ["## Fitted constants", "", "| constant | meaning | " + " | ".join(backends
 keys = [k for k, _, _ in CONSTANTS]
 extra = sorted({k for b in backends for k in consts[b] if k not in keys})
 for k, sym, meaning in CONSTANTS + [(k, k.replace("mu_star_th", "mu*(theta = ") + " deg)",
-                                     "mu* at this angle, Eq. 28 fit over nu_0") for k in extra]:
+                                     "mu* at this angle (Eq. 28, common slope a b)") for k in extra]:
     L.append(f"| {sym} | {meaning} | " + " | ".join(pm(consts[b].get(k, {})) for b in backends) + " |")
 L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of points used.", ""]
 
