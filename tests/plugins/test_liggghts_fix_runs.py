@@ -9,21 +9,11 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from liggghts_box import one_grain_box
 
 BIN = Path(__file__).resolve().parents[2] / "build" / "bin" / "liggghts-lbm"
 
-INPUT = """
-atom_style granular
-atom_modify map array sort 0 0.0
-boundary p p f
-newton off
-communicate single vel yes
-units si
-region box block 0 0.002 0 0.002 0 0.003 units box
-create_box 1 box
-neighbor 0.0001 bin
-create_atoms 1 single 0.001 0.001 0.0015 units box
-set atom 1 diameter 0.0008 density 2600
+INPUT = one_grain_box(0.001).replace("{", "{{").replace("}", "}}") + """
 fix integr all nve/sphere
 fix grav all gravity 9.81 vector 0 0 -1
 fix fl all lbm/fluid {fixargs}

@@ -4,19 +4,9 @@ ends exactly where the uninterrupted 2N-step run puts it (same held forces, same
 sums, same fluid populations), and the fix refuses a checkpoint of another lattice."""
 import re
 
-HEAD = """
-atom_style granular
-atom_modify map array sort 0 0.0
-boundary p p f
-newton off
-communicate single vel yes
-units si
-region box block 0 0.002 0 0.002 0 0.003 units box
-create_box 1 box
-neighbor 0.0001 bin
-create_atoms 1 single 0.001 0.0011 0.0015 units box
-set atom 1 diameter 0.0008 density 2600
-"""
+from liggghts_box import one_grain_box
+
+HEAD = one_grain_box(0.0011)
 FIXES = """
 fix integr all nve/sphere
 fix grav all gravity 9.81 vector 0.3 0 -1
