@@ -31,7 +31,7 @@ def test_paper_grid_lists_16_runs_per_backend(tree):
 
 
 def test_smoke_and_quick_dry_runs(tree):
-    for name, n in (("smoke", 4), ("quick", 8)):   # smoke: 2 beds x 2 backends (yade, liggghts)
+    for name, n in (("smoke", 6), ("quick", 8)):   # smoke: 3 (bed, angle) x 2 backends (yade, liggghts)
         p = snakemake(tree, "-n", "--configfile", f"workflow/config/{name}.yaml")
         assert job_counts(p.stdout)["run"] == n, name
 
@@ -41,7 +41,7 @@ def test_slurm_profile_dry_run(tree):
                   "workflow/config/smoke.yaml")
     assert "Using profile workflow/profiles/slurm" in p.stdout + p.stderr
     c = job_counts(p.stdout)
-    assert c["run"] == 4 and c["report"] == 1
+    assert c["run"] == 6 and c["report"] == 1
 
 
 def test_slurm_profile_settings():
