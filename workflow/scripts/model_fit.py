@@ -7,7 +7,7 @@ note saying why (e.g. one angle only -> no s, theta_r). Fits: postproc.fits.
   mu_star(th)  Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over every angle
   ab           with one mu* per angle and a common slope ab (fits.fit_R_lines)
   s, theta_r   Eq. 41 over the angles; theta_r from repose.json (mean) when present,
-               else fitted with mu*(theta_r) = tan theta_r
+               else fitted with mu*(theta_r) = tan theta_r; theta_r_fit: always that fit
   eps_zx_trig  mean failure strain (mean +- standard error) over the dilating runs
   nu_transition  loose/dense transition: midway between the densest non-dilating and
                the loosest dilating bed at theta_main (err = half the gap)
@@ -98,12 +98,18 @@ if len(ths) >= 2:
     if not rep:
         const("theta_r_deg", f["theta_r_deg"], f.err("theta_r_deg") if ok else None, len(ths),
               "Eq. 41 fit with mu*(theta_r) = tan theta_r")
+    # theta_r fitted from the avalanche runs alone, beside the measured one (the check of Eq. 41)
+    ff = f if not rep else fits.fit_mu_star_theta(ths, [mu[t] for t in ths], None)
+    okf = ff.dof > 0
+    const("theta_r_fit_deg", ff["theta_r_deg"], ff.err("theta_r_deg") if okf else None, len(ths),
+          "Eq. 41 fit with mu*(theta_r) = tan theta_r", "" if okf else "exact (no dof): no error")
 else:
     note = f"needs mu* at >= 2 angles (has {len(ths)})"
     const("s", n=len(ths), method="Eq. 41 fit", note=note)
     const("mu_star_r", n=len(ths), method="Eq. 41 fit", note=note)
     if not rep:
         const("theta_r_deg", n=len(ths), method="Eq. 41 fit", note=note + "; or enable repose")
+    const("theta_r_fit_deg", n=len(ths), method="Eq. 41 fit", note=note)
 
 # mean failure strain
 e = [r["eps_zx_trig"] for r in dil if fin(r["eps_zx_trig"])]

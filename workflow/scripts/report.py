@@ -21,6 +21,7 @@ CONSTANTS = [  # key, symbol, meaning
     ("s", "s", "slope of mu*(theta) (Eq. 41)"),
     ("mu_star_r", "mu*(theta_r)", "mu* at the angle of repose (Eq. 41)"),
     ("theta_r_deg", "theta_r (deg)", "angle of repose (dry tilting test, else Eq. 41 fit)"),
+    ("theta_r_fit_deg", "theta_r fit (deg)", "angle of repose fitted from the runs (Eq. 41, mu*(theta_r) = tan theta_r)"),
     ("eps_zx_trig_mean", "<eps_zx^trig>", "mean failure strain of the dense beds"),
     ("nu_transition", "nu_c", "loose/dense transition packing fraction (trigger or not)"),
 ]
