@@ -23,7 +23,8 @@ caption, sel, missing = wfutil.FIGURES[fig]
 out_base = str(smk.output[0])[: -len(".pdf")]
 key = str(int(fig)) if fig.isdigit() else fig
 runs = list(smk.params.runs)
-data_inputs = [str(p) for p in smk.input if str(p) not in set(map(str, smk.input.code))]   # not the postproc sources
+code = set(map(str, smk.input.code))
+data_inputs = [str(p) for p in smk.input if str(p) not in code]   # not the postproc sources
 info = {"figure": fig, "caption": caption, "inputs": runs or data_inputs,
         "status": "ok", "reason": ""}
 if fig == "S2" and "openfoam" not in smk.config.get("backends", []):

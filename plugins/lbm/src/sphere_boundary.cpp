@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "lbm/bounce_back_sphere.hpp"
 #include "lbm/d3q19.hpp"
@@ -59,17 +58,6 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
         nl += int((m >> q) & 1u);
       }
     }
-    if (c.prefetch)
-      for (int l = 0; l < nl; ++l) {  // all misses of the block in flight at once
-        const int q = lq[l];
-        const long x = base + li[l];
-        __builtin_prefetch(f + x + T.post[q]);
-        if constexpr (interp) {
-          __builtin_prefetch(f + x + T.postb[q]);
-          __builtin_prefetch(f + x - T.off[q] + T.post[q]);
-        }
-        __builtin_prefetch(f + x + T.pullb[q], 1);
-      }
     for (int l0 = 0; l0 < nl; l0 += kB) {
       const int nb = std::min(kB, nl - l0);
       // (2a) gathers: owner, sphere data, populations, per-direction constants
@@ -188,18 +176,16 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   c.f = L.fA.data();
   c.own = L.owner.data();
   c.mk = mask.data();
-  c.sph = spheres.data();
   c.g = &g;
-  c.N = g.N;
   c.interpolated = interpolated;
-  c.slots = L.slots();
+  const Slots SL = L.slots();  // AA layout of the populations at the time of setup
   for (int q = 0; q < d3q19::Q; ++q) {
     using namespace d3q19;
     Tab& T = c.tab;
     T.off[q] = g.off[q];
-    T.post[q] = c.slots.post[q];
-    T.postb[q] = c.slots.post[opp[q]];
-    T.pullb[q] = c.slots.pull[opp[q]];
+    T.post[q] = SL.post[q];
+    T.postb[q] = SL.post[opp[q]];
+    T.pullb[q] = SL.pull[opp[q]];
     T.cx[q] = cx[q];
     T.cy[q] = cy[q];
     T.cz[q] = cz[q];
@@ -209,13 +195,10 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
     T.w6[q] = 6.0 * w[q];
     T.w2[q] = 2.0 * w[q];
   }
-  c.prefetch = !std::getenv("LBM_NO_PREFETCH");  // benchmark switch
-  const KernelIsa isa = kernel_isa();
-  row_fn = isa == KernelIsa::V4 ? &apply_row_v4 : isa == KernelIsa::V3 ? &apply_row_v3 : &apply_row_v2;
+  row_fn = pick_isa(&apply_row_v4, &apply_row_v3, &apply_row_v2);
   for (int a = 0; a < 3; ++a) {
     c.per[a] = g.periodic[a];
     c.Ln[a] = g.n(a);
-    c.iLn[a] = 1.0 / g.n(a);
     c.hL[a] = 0.5 * g.n(a);
   }
   nt = nthreads < 1 ? 1 : nthreads;

@@ -14,4 +14,11 @@ KernelIsa kernel_isa();                      // the choice (cached)
 KernelIsa kernel_isa_best();                 // the widest the CPU supports
 std::string kernel_isa_name(KernelIsa isa);  // "x86-64-v4 (AVX-512, 8 lanes)" ...
 
+// The one of three variants (one per instruction set) that kernel_isa() chose.
+template <class T>
+T pick_isa(T v4, T v3, T v2) {
+  const KernelIsa isa = kernel_isa();
+  return isa == KernelIsa::V4 ? v4 : isa == KernelIsa::V3 ? v3 : v2;
+}
+
 }  // namespace lbm

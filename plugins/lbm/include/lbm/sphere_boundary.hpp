@@ -30,16 +30,12 @@ struct SphereLinkRows {
     double* f = nullptr;
     const std::int32_t* own = nullptr;
     const std::uint32_t* mk = nullptr;
-    const Sphere* sph = nullptr;
     const Geometry* g = nullptr;
-    std::size_t N = 0;
     bool interpolated = false;
-    Slots slots;  // AA layout of the populations at the time of setup
     bool per[3] = {false, false, false};
-    double Ln[3] = {1, 1, 1}, iLn[3] = {1, 1, 1}, hL[3] = {0.5, 0.5, 0.5};
+    double Ln[3] = {1, 1, 1}, hL[3] = {0.5, 0.5, 0.5};
     Tab tab;
     SoA soa;
-    bool prefetch = true;
   } c;
   void (*row_fn)(const Ctx&, int, int, double*) = nullptr;  // per instruction set (kernel_isa)
   std::size_t ns = 0;

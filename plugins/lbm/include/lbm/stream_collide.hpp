@@ -181,10 +181,8 @@ KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, doub
   }
   const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, doff, &g, abort_u2};
   typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, double&, long&);
-  const KernelIsa isa = kernel_isa();
-  const LayerFn fn = isa == KernelIsa::V4   ? &detail::layer_v4<Coll, Forcing>
-                     : isa == KernelIsa::V3 ? &detail::layer_v3<Coll, Forcing>
-                                            : &detail::layer_v2<Coll, Forcing>;
+  const LayerFn fn = pick_isa<LayerFn>(&detail::layer_v4<Coll, Forcing>, &detail::layer_v3<Coll, Forcing>,
+                                       &detail::layer_v2<Coll, Forcing>);
   double maxu2 = 0.0;
   long nbad = 0;
 #pragma omp parallel for schedule(static, kLayerChunk) reduction(max : maxu2) reduction(+ : nbad) if (g.interior() >= 32768)
