@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <sys/mman.h>
 #include <utility>
 #include <vector>
 
@@ -30,7 +31,11 @@
 
 namespace lbm {
 
-// 64-byte aligned allocator (SIMD-friendly starts of the population arrays).
+// 64-byte aligned allocator (SIMD-friendly starts of the population arrays). Blocks of 4 MiB
+// or more are 2 MiB aligned and advised as transparent huge pages (MADV_HUGEPAGE; Linux's
+// default THP mode is "madvise"): with 4 KiB pages the 19 population arrays of a 1.3 M node
+// lattice span 47,000 pages, and the sphere links, which touch them at scattered nodes, then
+// miss the TLB on most loads (measured: see plugins/lbm/NOTES-perf.md).
 template <class T>
 struct AlignedAllocator {
   using value_type = T;
@@ -38,7 +43,15 @@ struct AlignedAllocator {
   template <class U>
   AlignedAllocator(const AlignedAllocator<U>&) {}
   T* allocate(std::size_t n) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20;
     std::size_t bytes = ((n * sizeof(T) + 63) / 64) * 64;
+    if (bytes >= 2 * kHuge) {
+      bytes = (bytes + kHuge - 1) / kHuge * kHuge;
+      void* p = std::aligned_alloc(kHuge, bytes);
+      if (!p) throw std::bad_alloc();
+      ::madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without THP support the pages stay small
+      return static_cast<T*>(p);
+    }
     void* p = std::aligned_alloc(64, bytes ? bytes : 64);
     if (!p) throw std::bad_alloc();
     return static_cast<T*>(p);
