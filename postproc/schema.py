@@ -26,7 +26,7 @@ import pandas as pd
 __all__ = [
     "SchemaError", "GRAINS", "CONTACTS", "FLUID", "RUN_REQUIRED", "BED_REQUIRED",
     "validate_frame", "read_grains", "read_contacts", "read_fluid_profiles",
-    "read_run_json", "read_bed_json", "read_prep_history", "Run", "load_run",
+    "read_run_json", "read_bed_json", "read_prep_history", "Run", "load_run", "raw_differences",
 ]
 
 
@@ -198,3 +198,29 @@ def load_run(folder: str, require_contacts: bool = False,
     contacts = read_contacts(cpath) if (require_contacts or os.path.exists(cpath)) else None
     fluid = read_fluid_profiles(fpath) if (require_fluid or os.path.exists(fpath)) else None
     return Run(folder, meta, grains, contacts, fluid)
+
+
+def raw_differences(folder_a: str, folder_b: str, approx,
+                    tables=("grains", "fluid_profiles", "contacts"), check: bool = False) -> dict[str, float]:
+    """Compare the raw tables of two runs of the same case (e.g. a resumed run against the
+    uninterrupted one). Every table must have the same shape and columns in both folders,
+    and every column not named in ``approx`` must be identical (sample times, ids, flags);
+    returns the largest |a - b| of each column in ``approx`` over all tables. Raises
+    :class:`SchemaError` naming the table and column that differ; with ``check``, ``approx``
+    is a dict of tolerances and a column whose difference exceeds its tolerance also raises."""
+    worst: dict[str, float] = {}
+    names = set(approx)
+    for name in tables:
+        da = pd.read_parquet(os.path.join(folder_a, f"{name}.parquet"))
+        db = pd.read_parquet(os.path.join(folder_b, f"{name}.parquet"))
+        if da.shape != db.shape or list(da.columns) != list(db.columns):
+            raise SchemaError(f"{name}: shape/columns {da.shape} {list(da.columns)} vs {db.shape} {list(db.columns)}")
+        for col in da.columns:
+            if col in names:
+                worst[col] = max(worst.get(col, 0.0), float((da[col] - db[col]).abs().max()))
+            elif not (da[col].to_numpy() == db[col].to_numpy()).all():
+                raise SchemaError(f"{name}.{col}: differs between {folder_a} and {folder_b}")
+    bad = {c: d for c, d in worst.items() if check and not d <= approx[c]}
+    if bad:
+        raise SchemaError("differences above tolerance: " + ", ".join(f"{c} {d:.3g} > {approx[c]:.3g}" for c, d in bad.items()))
+    return worst

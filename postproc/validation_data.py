@@ -58,44 +58,11 @@ def _rows(case, series, xname, x, yname, y, ref=None, **extra):
 
 
 def poiseuille(nz, tau, collision, g_lat=1e-5):
-    """Steady force-driven channel (tests/lbm/test_channel_flows.poiseuille_error setup).
+    """Steady force-driven channel (lbm_helpers.poiseuille_channel, the tests' setup).
     Returns z (m), u_x (m/s), u_exact (m/s)."""
-    lbmcore, H = _helpers()
-    g = g_lat * H.DX / H.DT ** 2 * (16.0 / nz) ** 2
-    p = H.params((2, 2, nz), tau, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()},
-                 collision=collision, body_accel=[g, 0.0, 0.0])
-    f = lbmcore.Fluid(p)
-    f.step(int(20 * nz * nz / ((tau - 0.5) / 3)))     # ~20 viscous times: transient ~ e^-200
-    nu = p.eta / H.RHO
-    z = (np.arange(nz) + 0.5) * H.DX
-    return z, f.velocity_field()[0, 0, :, 0].copy(), g / (2 * nu) * z * (nz * H.DX - z)
-
-
-def tgv_rate_error(N, tau, collision, u0_lat=0.04):
-    """Relative decay-rate error of the Taylor-Green vortex on N x N x 1
-    (tests/lbm/test_taylor_green.tgv_rate_error setup)."""
-    lbmcore, H = _helpers()
-    U = u0_lat * 16.0 / N * H.DX / H.DT
-    p = H.params((N, N, 1), tau, collision=collision)
-    f = lbmcore.Fluid(p)
-    k = 2 * np.pi / (N * H.DX)
-    x = (np.arange(N) + 0.5) * H.DX
-    X, Y = np.meshgrid(x, x, indexing="ij")
-    mode = np.sin(k * X) * np.cos(k * Y)
-    vel = np.zeros((N, N, 1, 3))
-    vel[..., 0, 0] = U * mode
-    vel[..., 0, 1] = -U * np.cos(k * X) * np.sin(k * Y)
-    pres = -p.rho * U ** 2 / 4 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
-    f.set_equilibrium(velocity=vel, pressure=pres[..., None])
-    rate = 2 * (p.eta / p.rho) * k * k
-    nsteps = int(round(1.0 / rate / H.DT))
-    ts, amp = [], []
-    for _ in range(40):
-        f.step(max(1, nsteps // 40))
-        ts.append(f.time)
-        amp.append(np.sum(f.velocity_field()[..., 0, 0] * mode) / np.sum(mode * mode))
-    slope = np.polyfit(np.array(ts[10:]), np.log(np.array(amp[10:])), 1)[0]
-    return -slope / rate - 1.0
+    _, H = _helpers()
+    z, u, exact = H.poiseuille_channel(nz, tau, collision, g_lat)
+    return z, u[0, 0, :, 0].copy(), exact
 
 
 def collect(drag_cases=((4, 20), (6, 30)), log=print) -> pd.DataFrame:
@@ -115,7 +82,7 @@ def collect(drag_cases=((4, 20), (6, 30)), log=print) -> pd.DataFrame:
     log(f"validation_data: Poiseuille done ({time.time() - t0:.1f} s)")
     for name, col, tau in (("TRT", C.TRT, 0.6), ("BGK", C.BGK, 0.8)):
         for N in (16, 32, 64):
-            e = tgv_rate_error(N, tau, col)
+            e = H.tgv_rate_error(N, tau, col)
             out.append(_rows("tgv_error", f"{name} tau={tau}", "N", N, "rate_rel_error", abs(e),
                              signed_error=e))
     log(f"validation_data: Taylor-Green done ({time.time() - t0:.1f} s)")

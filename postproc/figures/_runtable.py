@@ -5,7 +5,8 @@ run_table(runs): one row per run (nu_0, theta_deg, dilating, tan_psi_plus, t_tri
   nu_trig, eps_zx_trig, R_mean = creep average of R (Eq. 26), t_c (Eq. 30)), with
   the numbers computed exactly as the other figures and the workflow's analyse_run
   compute them (_common.analyse, fig15_16.creep_tc).
-model_fits(tab): the fitted constants, every one from the data:
+model_fits(tab): the fitted constants, every one from the data (postproc.model_constants,
+  the same sequence of fits as the workflow's model_fit rule):
   a, nu*      Eq. 13 on the dilating runs of every angle (tan psi+ does not depend on
               theta in the model), as fig13 does at one angle;
   mu*(theta), ab   Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over
@@ -22,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .. import fits
+from ..model_constants import fit_constants
 from ._common import analyse, as_run
 
 COLS = ["nu_0", "theta_deg", "dilating", "tan_psi_plus", "t_trig", "nu_trig", "eps_zx_trig",
@@ -43,54 +44,26 @@ def run_table(runs) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=COLS).sort_values(["theta_deg", "nu_0"], ignore_index=True)
 
 
-def _val(f, name):
-    return (f[name], f.err(name) if f.dof > 0 else np.nan)
-
-
 def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None) -> dict:
-    """Fitted constants (value, standard error) as described in the module docstring.
-    Errors are NaN where a fit has no degree of freedom left."""
-    with np.errstate(divide="ignore", invalid="ignore"):   # 2-point fits: rss/0 in fits.fit_linear
-        return _model_fits(tab, theta_r_deg)
+    """Fitted constants as (value, standard error) pairs, from
+    postproc.model_constants.fit_constants (the workflow's model_fit rule runs the same fits).
+    Errors are NaN where a fit has no degree of freedom left; a constant the runs cannot
+    support is (NaN, NaN) with its reason in 'notes'."""
+    C = fit_constants(tab, None if theta_r_deg is None else [theta_r_deg])
+    nan = np.nan
 
+    def pair(name):
+        c = C[name]
+        return (nan if c["value"] is None else c["value"], nan if c["err"] is None else c["err"])
 
-def _model_fits(tab, theta_r_deg):
-    nan = (np.nan, np.nan)
-    out = {"a": nan, "nu_star": nan, "ab": nan, "s": nan, "theta_r_deg": nan,
-           "mu_star_r": nan, "eps_zx_trig_mean": nan, "mu_star": {}, "ab_theta": {},
-           "theta_r_measured": theta_r_deg is not None, "notes": []}
-    dil = tab[tab["dilating"] & np.isfinite(tab["tan_psi_plus"])]
-    if dil["nu_0"].nunique() >= 2:
-        f = fits.fit_peak_dilatancy(dil["nu_0"], dil["tan_psi_plus"])
-        out["a"], out["nu_star"] = _val(f, "a"), _val(f, "nu_star")
-    else:
-        out["notes"].append("Eq. 13 needs >= 2 dilating beds")
-    e = dil["eps_zx_trig"][np.isfinite(dil["eps_zx_trig"])]
-    if len(e):
-        out["eps_zx_trig_mean"] = (float(e.mean()),
-                                   float(e.std(ddof=1) / np.sqrt(len(e))) if len(e) > 1 else np.nan)
-    nu_star = out["nu_star"][0]
-    if np.isfinite(nu_star):
-        # Eq. 28 over every angle with one common slope a b (fits.fit_R_lines)
-        g = dil[np.isfinite(dil["R_mean"]) & (dil["R_mean"] > 0)]
-        try:
-            f = fits.fit_R_lines(g["theta_deg"], g["nu_0"], np.tan(np.deg2rad(g["theta_deg"])) / g["R_mean"],
-                                 nu_star)
-        except ValueError as e:
-            out["notes"].append(str(e))
-        else:
-            out["ab"] = _val(f, "ab")
-            for th in f.extra_angles:
-                out["mu_star"][float(th)] = _val(f, f"mu_star_th{th:g}")
-                out["ab_theta"][float(th)] = out["ab"]
-    ths = sorted(out["mu_star"])
-    if len(ths) >= 2:
-        f = fits.fit_mu_star_theta(ths, [out["mu_star"][t][0] for t in ths], theta_r_deg)
-        out["s"], out["mu_star_r"] = _val(f, "s"), _val(f, "mu_star_r")
-        out["theta_r_deg"] = (float(theta_r_deg), np.nan) if theta_r_deg is not None \
-            else _val(f, "theta_r_deg")
-    else:
-        out["notes"].append(f"Eq. 41 needs mu* (Eq. 28) at >= 2 angles (has {len(ths)})")
+    out = {k: pair(k) for k in ("a", "nu_star", "ab", "s", "theta_r_deg", "mu_star_r", "eps_zx_trig_mean")}
+    if theta_r_deg is not None:
+        out["theta_r_deg"] = (float(theta_r_deg), nan)
+    out["mu_star"] = {float(k[len("mu_star_th"):]): pair(k) for k, c in C.items()
+                      if k.startswith("mu_star_th") and c["value"] is not None}
+    out["ab_theta"] = {th: out["ab"] for th in out["mu_star"]}
+    out["theta_r_measured"] = theta_r_deg is not None
+    out["notes"] = [f"{k}: {C[k]['note']}" for k in ("a", "ab", "s") if C[k]["value"] is None]
     return out
 
 

@@ -17,6 +17,51 @@ def eta_for_tau(tau, dx=DX, dt=DT, rho=RHO):
     return (tau - 0.5) / 3.0 * rho * dx * dx / dt
 
 
+def poiseuille_channel(nz, tau, collision, g_lat=1e-5):
+    """Steady force-driven channel between two no-slip walls at z = 0 and z = nz dx (half-way
+    bounce-back), 2 x 2 x nz periodic in x, y. Returns z (m), the velocity field (2, 2, nz, 3)
+    (m/s) and the exact parabola u_x = g z (H - z) / (2 nu) (m/s)."""
+    g = g_lat * DX / DT ** 2 * (16.0 / nz) ** 2  # same centre-line Mach at every resolution
+    p = params((2, 2, nz), tau, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()},
+               collision=collision, body_accel=[g, 0.0, 0.0])
+    f = lbmcore.Fluid(p)
+    # ~ 20 viscous times H^2/nu: the slowest mode decays as exp(-pi^2 nu t / H^2),
+    # exp(-20 pi^2) ~ 1e-86, far below round-off
+    f.step(int(20 * nz * nz / ((tau - 0.5) / 3)))
+    nu = p.eta / RHO
+    z = (np.arange(nz) + 0.5) * DX
+    return z, f.velocity_field(), g / (2 * nu) * z * (nz * DX - z)
+
+
+def tgv_rate_error(N, tau, collision, u0_lat=0.04):
+    """Relative error of the decay rate of u = U sin(kx) cos(ky), v = -U cos(kx) sin(ky)
+    (exact: amplitude ~ exp(-2 nu k^2 t)) on an N x N x 1 periodic lattice.
+    The amplitude is the projection of u_x on sin(kx)cos(ky), which filters the acoustic
+    waves of the equilibrium start; log A is fitted over the last 3/4 of one e-folding time.
+    Diffusive scaling: tau fixed and U ~ 1/N, so compressibility errors also fall as N^-2."""
+    U = u0_lat * 16.0 / N * DX / DT
+    p = params((N, N, 1), tau, collision=collision)
+    f = lbmcore.Fluid(p)
+    k = 2 * np.pi / (N * DX)
+    x = (np.arange(N) + 0.5) * DX
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    mode = np.sin(k * X) * np.cos(k * Y)
+    vel = np.zeros((N, N, 1, 3))
+    vel[..., 0, 0] = U * mode
+    vel[..., 0, 1] = -U * np.cos(k * X) * np.sin(k * Y)
+    pres = -p.rho * U ** 2 / 4 * (np.cos(2 * k * X) + np.cos(2 * k * Y))
+    f.set_equilibrium(velocity=vel, pressure=pres[..., None])
+    rate = 2 * (p.eta / p.rho) * k * k
+    nsteps = int(round(1.0 / rate / DT))
+    ts, amp = [], []
+    for _ in range(40):
+        f.step(max(1, nsteps // 40))
+        ts.append(f.time)
+        amp.append(np.sum(f.velocity_field()[..., 0, 0] * mode) / np.sum(mode * mode))
+    slope = np.polyfit(np.array(ts[10:]), np.log(np.array(amp[10:])), 1)[0]
+    return -slope / rate - 1.0
+
+
 def params(shape, tau=1.0, faces=None, **kw):
     p = lbmcore.FluidParams(nx=shape[0], ny=shape[1], nz=shape[2], dx=DX, dt=DT, rho=RHO,
                             eta=eta_for_tau(tau), quiet=True)

@@ -3,25 +3,13 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, params
+from lbm_helpers import DT, DX, RHO, params, poiseuille_channel
 
 
 def poiseuille_error(tau, nz, collision, g_lat=1e-5):
-    """Max |u - u_exact| / max(u_exact) of the steady force-driven channel between two
-    no-slip walls at z = 0 and z = nz dx (half-way bounce-back)."""
-    g = g_lat * DX / DT ** 2 * (16.0 / nz) ** 2  # same centre-line Mach at every resolution
-    p = params((2, 2, nz), tau, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()},
-               collision=collision, body_accel=[g, 0.0, 0.0])
-    f = lbmcore.Fluid(p)
-    nu_l = (tau - 0.5) / 3
-    # ~ 20 viscous times H^2/nu: the slowest mode decays as exp(-pi^2 nu t / H^2),
-    # exp(-20 pi^2) ~ 1e-86, far below round-off
-    f.step(int(20 * nz * nz / nu_l))
-    nu = p.eta / RHO
-    H = nz * DX
-    z = (np.arange(nz) + 0.5) * DX
-    exact = g / (2 * nu) * z * (H - z)
-    u = f.velocity_field()
+    """Max |u - u_exact| / max(u_exact) of the steady force-driven channel
+    (lbm_helpers.poiseuille_channel, also Fig. S3's)."""
+    _, u, exact = poiseuille_channel(nz, tau, collision, g_lat)
     # no transverse flow beyond round-off
     assert np.max(np.abs(u[..., 1:])) < 1e-11 * np.max(np.abs(u[..., 0]))
     return np.max(np.abs(u[0, 0, :, 0] - exact)) / exact.max()

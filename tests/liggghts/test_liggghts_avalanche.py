@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from postproc.schema import raw_differences
+
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "cases" / "liggghts" / "avalanche.py"
 
@@ -87,19 +89,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
            "vx": 1e-7, "vy": 1e-7, "vz": 1e-7, "wx": 3e-4, "wy": 3e-4, "wz": 3e-4,
            "fn": 1e-8, "ftx": 1e-8, "fty": 1e-8, "ftz": 1e-8, "nx": 1e-9, "ny": 1e-9, "nz": 1e-9,
            "p_f": 1e-6, "ux": 1e-8, "uy": 1e-8, "uz": 1e-8}
-    worst = {}
-    for name in ["grains", "fluid_profiles", "contacts"]:
-        da = pd.read_parquet(a / f"{name}.parquet")
-        db = pd.read_parquet(b / f"{name}.parquet")
-        assert da.shape == db.shape and list(da.columns) == list(db.columns), name
-        for col in da.columns:
-            if col in tol:
-                worst[col] = max(worst.get(col, 0.0), float((da[col] - db[col]).abs().max()))
-            else:
-                assert (da[col].to_numpy() == db[col].to_numpy()).all(), (name, col)
-    print("resume differences:", worst)
-    for col, diff in worst.items():
-        assert diff <= tol[col], (col, diff)
+    print("resume differences:", raw_differences(a, b, tol, check=True))
 
 
 @pytest.mark.parametrize("extra, message", [

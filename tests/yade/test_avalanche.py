@@ -10,6 +10,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from postproc.schema import raw_differences
+
 REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "cases" / "yade" / "avalanche.py"
 
@@ -100,16 +102,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):
            "vx": 1e-7, "vy": 1e-7, "vz": 1e-7, "wx": 1e-6, "wy": 1e-6, "wz": 1e-6,
            "fn": 1e-8, "ftx": 1e-8, "fty": 1e-8, "ftz": 1e-8, "nx": 1e-9, "ny": 1e-9, "nz": 1e-9,
            "p_f": 1e-8, "ux": 1e-10, "uy": 1e-10, "uz": 1e-10}
-    for name in ["grains", "fluid_profiles", "contacts"]:
-        da = pd.read_parquet(a / f"{name}.parquet")
-        db = pd.read_parquet(b / f"{name}.parquet")
-        assert da.shape == db.shape and list(da.columns) == list(db.columns), name
-        for c in da.columns:
-            if c in tol:
-                diff = (da[c] - db[c]).abs().max()
-                assert diff <= tol[c], (name, c, diff)
-            else:
-                assert (da[c].to_numpy() == db[c].to_numpy()).all(), (name, c)
+    print("resume differences:", raw_differences(a, b, tol, check=True))
 
 
 @pytest.mark.parametrize("extra, message", [

@@ -1,0 +1,145 @@
+"""The fitted constants of the continuum model (SPEC 7) from a table of runs: one place for
+the sequence of fits, used by the workflow's model_fit rule (report constants) and by the
+figures that draw the model (postproc/figures/_runtable.model_fits). Fits: postproc.fits.
+
+Input table, one row per run: nu_0, theta_deg, dilating (bool: the run has a trigger),
+tan_psi_plus (peak dilatancy), R_mean (creep average of R, Eq. 26), eps_zx_trig.
+
+  a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), the dilating runs of every angle
+               (tan psi+ does not depend on theta in the model)
+  mu_star_th<theta>, ab   Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over
+               every angle with one mu* per angle and a common slope ab (fits.fit_R_lines)
+  s, mu_star_r, theta_r_deg   Eq. 41 over the angles; theta_r is the mean of the measured
+               values when given (dry tilting test), else fitted with mu*(theta_r) = tan theta_r;
+  theta_r_fit_deg  always that fit (the check of Eq. 41 against the measured angle)
+  eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dilating runs
+  nu_transition  (with theta_main) loose/dense transition: midway between the densest
+               non-dilating and the loosest dilating bed at theta_main (err = half the gap)
+
+Every constant is {value, err, n, method, note}; value None where the runs cannot support
+it (the note says why), err None where the fit has no degree of freedom left.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from . import fits
+
+__all__ = ["fit_constants"]
+
+
+def _finite(x) -> bool:
+    try:
+        return x is not None and bool(np.isfinite(float(x)))
+    except (TypeError, ValueError):
+        return False
+
+
+def fit_constants(tab: pd.DataFrame, theta_r_deg=None, theta_main: float | None = None) -> dict:
+    """See the module docstring. theta_r_deg: measured angles of repose (list, may be empty)."""
+    with np.errstate(divide="ignore", invalid="ignore"):   # 2-point fits: rss/0 in fits.fit_linear
+        return _fit(tab, list(theta_r_deg or []), theta_main)
+
+
+def _fit(tab, rep, theta_main):
+    C = {}
+
+    def const(name, value=None, err=None, n=0, method="", note=""):
+        C[name] = {"value": None if value is None else float(value),
+                   "err": None if err is None or not np.isfinite(err) else float(err),
+                   "n": int(n), "method": method, "note": note}
+
+    dil = tab[tab["dilating"].astype(bool) & np.isfinite(tab["tan_psi_plus"].astype(float))]
+
+    # a, nu* (Eq. 13)
+    if dil["nu_0"].nunique() >= 2:
+        f = fits.fit_peak_dilatancy(dil["nu_0"], dil["tan_psi_plus"])
+        ok = f.dof > 0
+        note = "" if ok else "2 points: exact line, no error"
+        for k in ("a", "nu_star"):
+            const(k, f[k], f.err(k) if ok else None, len(dil), "Eq. 13 fit, every angle", note)
+    else:
+        for k in ("a", "nu_star"):
+            const(k, n=len(dil), method="Eq. 13 fit",
+                  note=f"needs dilating runs at >= 2 packing fractions (has {len(dil)} runs)")
+
+    # mu*(theta) per angle and the common slope ab (Eq. 28), needs nu*
+    mu = {}
+    nu_star = C["nu_star"]["value"]
+    rs = dil[np.isfinite(dil["R_mean"].astype(float)) & (dil["R_mean"] > 0)]
+    angles = sorted({float(t) for t in tab["theta_deg"]})
+    f = None
+    why = "needs nu* and dilating runs with <R>"
+    if nu_star is not None and len(rs):
+        try:
+            f = fits.fit_R_lines(rs["theta_deg"], rs["nu_0"], np.tan(np.deg2rad(rs["theta_deg"])) / rs["R_mean"],
+                                 nu_star)
+        except ValueError as e:
+            why = str(e)
+            f = None
+    if f is not None:
+        ok = f.dof > 0
+        const("ab", f["ab"], f.err("ab") if ok else None, len(rs), "Eq. 28 fit over every angle (common slope)",
+              "" if ok else "no dof left: no error")
+        for th in f.extra_angles:
+            key = f"mu_star_th{th:g}"
+            mu[float(th)] = f[key]
+            n = int(np.sum(np.abs(rs["theta_deg"] - th) < 1e-6))
+            const(key, f[key], f.err(key) if ok else None, n, "Eq. 28 fit (common slope ab)")
+    else:
+        const("ab", n=len(rs), method="Eq. 28 fit over every angle", note=why)
+    for th in angles:
+        if th not in mu:
+            const(f"mu_star_th{th:g}", n=0, method="Eq. 28 fit (common slope ab)",
+                  note="no dilating run with <R> at this angle" if f is not None else why)
+
+    # theta_r, s (Eq. 41)
+    theta_r = float(np.mean(rep)) if rep else None
+    if rep:
+        const("theta_r_deg", theta_r, float(np.std(rep, ddof=1) / np.sqrt(len(rep))) if len(rep) > 1 else None,
+              len(rep), "dry tilting test (repose.py), mean over beds")
+    ths = sorted(mu)
+    if len(ths) >= 2:
+        f = fits.fit_mu_star_theta(ths, [mu[t] for t in ths], theta_r)
+        ok = f.dof > 0
+        const("s", f["s"], f.err("s") if ok else None, len(ths), "Eq. 41 fit",
+              "" if ok else "exact (no dof): no error")
+        const("mu_star_r", f["mu_star_r"], f.err("mu_star_r") if ok else None, len(ths), "Eq. 41 fit")
+        if not rep:
+            const("theta_r_deg", f["theta_r_deg"], f.err("theta_r_deg") if ok else None, len(ths),
+                  "Eq. 41 fit with mu*(theta_r) = tan theta_r")
+        ff = f if not rep else fits.fit_mu_star_theta(ths, [mu[t] for t in ths], None)
+        okf = ff.dof > 0
+        const("theta_r_fit_deg", ff["theta_r_deg"], ff.err("theta_r_deg") if okf else None, len(ths),
+              "Eq. 41 fit with mu*(theta_r) = tan theta_r", "" if okf else "exact (no dof): no error")
+    else:
+        note = f"needs mu* (Eq. 28) at >= 2 angles (has {len(ths)})"
+        const("s", n=len(ths), method="Eq. 41 fit", note=note)
+        const("mu_star_r", n=len(ths), method="Eq. 41 fit", note=note)
+        if not rep:
+            const("theta_r_deg", n=len(ths), method="Eq. 41 fit", note=note + "; or enable repose")
+        const("theta_r_fit_deg", n=len(ths), method="Eq. 41 fit", note=note)
+
+    # mean failure strain
+    e = dil["eps_zx_trig"].astype(float)
+    e = e[np.isfinite(e)]
+    if len(e):
+        const("eps_zx_trig_mean", float(e.mean()), float(e.std(ddof=1) / np.sqrt(len(e))) if len(e) > 1 else None,
+              len(e), "mean over dilating runs (all angles)")
+    else:
+        const("eps_zx_trig_mean", method="mean over dilating runs", note="no dilating run with a trigger")
+
+    # loose/dense transition packing fraction
+    if theta_main is not None:
+        main = tab[np.abs(tab["theta_deg"] - theta_main) < 1e-6]
+        lo = [float(v) for v, d in zip(main["nu_0"], main["dilating"]) if not d]
+        hi = [float(v) for v, d in zip(main["nu_0"], main["dilating"]) if d]
+        if lo and hi and max(lo) < min(hi):
+            const("nu_transition", 0.5 * (max(lo) + min(hi)), 0.5 * (min(hi) - max(lo)), len(main),
+                  "midway between densest non-dilating and loosest dilating bed")
+        else:
+            const("nu_transition", n=len(main), method="bracket",
+                  note="needs both loose (no trigger) and dense (trigger) beds, separated in nu_0"
+                  if not (lo and hi) else "dilating and non-dilating beds overlap in nu_0")
+    return C
