@@ -32,8 +32,18 @@ build-inside:
 	  || { tail -n 30 $(BUILD)/configure.log; exit 1; }
 	cmake --build $(BUILD) -j $(JOBS)
 
-test-inside: build-inside
+test-inside: build-inside test-single-inside
 	python -m pytest tests
+
+# the LBM core's validation suite on the single-precision build (CMake LBM_SINGLE=ON: float
+# populations; round-off tolerances scaled by tests/lbm/lbm_helpers.ROUNDOFF)
+test-single-inside:
+	@mkdir -p $(BUILD)-single
+	cmake -S plugins -B $(BUILD)-single -G Ninja -DCMAKE_BUILD_TYPE=Release -DLBM_SINGLE=ON \
+	  -DLBM_BUILD_YADE=OFF -DLBM_BUILD_LIGGGHTS=OFF > $(BUILD)-single/configure.log 2>&1 \
+	  || { tail -n 30 $(BUILD)-single/configure.log; exit 1; }
+	cmake --build $(BUILD)-single -j $(JOBS)
+	PYTHONPATH=$(CURDIR)/$(BUILD)-single/python:$(PYTHONPATH) python -m pytest -p no:cacheprovider tests/lbm
 
 demo-inside: build-inside
 	snakemake -c $(JOBS) --configfile workflow/config/smoke.yaml

@@ -15,3 +15,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 def pytest_configure(config):
     # the lead registers `slow` at top level; registering again here is harmless
     config.addinivalue_line("markers", "slow: long validation variants (not in the fast CI set)")
+
+
+def pytest_report_header(config):
+    return (f"lbmcore {lbmcore.__file__}: populations {lbmcore.population_storage}, "
+            f"kernel {lbmcore.kernel_isa()}")

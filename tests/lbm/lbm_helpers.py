@@ -10,6 +10,13 @@ import lbmcore
 DX = 1e-3
 DT = 1e-3
 RHO = 1000.0
+# Scale of the round-off tolerances (the tests that check an exact result "to round-off"):
+# 1 for the default double storage; 1e6 for a build with LBM_SINGLE=ON, whose populations are
+# stored as float (f - w_q: 7 significant digits of the deviation from rest, ~1e-9 of the
+# lattice speed at Mach ~0.05 against ~1e-15 in double). The measured errors of the single
+# build are in plugins/lbm/README.md ("Single precision").
+SINGLE = lbmcore.population_storage != "double"
+ROUNDOFF = 1e6 if SINGLE else 1.0
 
 
 def eta_for_tau(tau, dx=DX, dt=DT, rho=RHO):

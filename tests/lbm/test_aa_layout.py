@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, params
+from lbm_helpers import DT, DX, params, ROUNDOFF
 
 
 def test_layout_alternates_and_fields_read_back():
@@ -18,9 +18,9 @@ def test_layout_alternates_and_fields_read_back():
     for n in range(3):
         assert f.aa_swapped() == (n % 2 == 0)
         f.set_equilibrium(v, pr)
-        np.testing.assert_allclose(f.velocity_field(), v, rtol=0, atol=1e-15 * DX / DT)
+        np.testing.assert_allclose(f.velocity_field(), v, rtol=0, atol=1e-15 * ROUNDOFF * DX / DT)
         # p = c_s^2 (rho - 1): a few ulp of rho = 1 in SI, 1000/3 * 2.2e-16 Pa each
-        np.testing.assert_allclose(f.pressure_field(), pr, rtol=0, atol=8 * 1000 / 3 * 2.3e-16)
+        np.testing.assert_allclose(f.pressure_field(), pr, rtol=0, atol=8 * 1000 / 3 * 2.3e-16 * ROUNDOFF)
         f.step(1)
 
 
@@ -33,7 +33,7 @@ def test_uniform_flow_stays_uniform_in_a_periodic_box(nsteps):
     f.set_equilibrium(np.broadcast_to(u0, (5, 4, 6, 3)).copy(), None)
     f.step(nsteps)
     u = f.velocity_field()
-    np.testing.assert_allclose(u, np.broadcast_to(u0, u.shape), rtol=0, atol=1e-15 * DX / DT)
+    np.testing.assert_allclose(u, np.broadcast_to(u0, u.shape), rtol=0, atol=1e-15 * ROUNDOFF * DX / DT)
 
 
 @pytest.mark.parametrize("nsteps", [7, 8])
@@ -46,9 +46,9 @@ def test_wall_channel_symmetric_in_both_layouts(nsteps):
     f.step(nsteps)
     u = f.velocity_field()
     assert np.abs(u[..., 0]).max() > 0
-    np.testing.assert_allclose(u[..., 0], u[..., 0][:, :, ::-1], rtol=1e-12, atol=1e-15 * DX / DT)
-    np.testing.assert_allclose(u[..., 0], u[..., 1], rtol=1e-12, atol=1e-15 * DX / DT)
-    np.testing.assert_allclose(u[..., 2], 0.0, atol=1e-15 * DX / DT)  # round-off of sums of O(0.1) populations
+    np.testing.assert_allclose(u[..., 0], u[..., 0][:, :, ::-1], rtol=1e-12, atol=1e-15 * ROUNDOFF * DX / DT)
+    np.testing.assert_allclose(u[..., 0], u[..., 1], rtol=1e-12, atol=1e-15 * ROUNDOFF * DX / DT)
+    np.testing.assert_allclose(u[..., 2], 0.0, atol=1e-15 * ROUNDOFF * DX / DT)  # round-off of sums of O(0.1) populations
 
 
 def test_sphere_links_same_force_in_both_layouts():

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, params, poiseuille_channel
+from lbm_helpers import DT, DX, RHO, params, poiseuille_channel, ROUNDOFF, SINGLE
 
 
 def poiseuille_error(tau, nz, collision, g_lat=1e-5):
@@ -11,7 +11,7 @@ def poiseuille_error(tau, nz, collision, g_lat=1e-5):
     (lbm_helpers.poiseuille_channel, also Fig. S3's)."""
     _, u, exact = poiseuille_channel(nz, tau, collision, g_lat)
     # no transverse flow beyond round-off
-    assert np.max(np.abs(u[..., 1:])) < 1e-11 * np.max(np.abs(u[..., 0]))
+    assert np.max(np.abs(u[..., 1:])) < 1e-11 * ROUNDOFF * np.max(np.abs(u[..., 0]))
     return np.max(np.abs(u[0, 0, :, 0] - exact)) / exact.max()
 
 
@@ -20,8 +20,10 @@ def test_poiseuille_trt_exact(tau):
     # TRT with Lambda = 3/16 and half-way bounce-back reproduces the parabola exactly for any
     # tau (Ginzburg); only round-off is left: ~1e-13 measured, 1e-11 allows the accumulation
     # over ~1e5 steps while a real discretisation error (1e-3 for BGK here) would fail.
+    # Single-precision storage: the float round-off of ~(20 nz^2 / nu) steps accumulates:
+    # measured 2.5e-5 (tau 0.55, 3e5 steps) .. 1.7e-7 (tau 3.5); 1e-4 still fails BGK's 1e-3.
     err = poiseuille_error(tau, 16, lbmcore.Collision.TRT)
-    assert err < 1e-11, err
+    assert err < (1e-4 if SINGLE else 1e-11), err
 
 
 def test_poiseuille_bgk_second_order():
@@ -47,7 +49,7 @@ def test_couette_exact(collision, tau):
     u = f.velocity_field()[0, 0, :, 0]
     # linear profile is exact for bounce-back with the moving-wall term: round-off only
     # (measured <= 2e-11 relative at tau = 0.7 after 1e5 steps)
-    assert np.max(np.abs(u - U * z)) / U < 1e-9
+    assert np.max(np.abs(u - U * z)) / U < 1e-9 * ROUNDOFF
 
 
 def test_pressure_face_zero_tangential_velocity():
@@ -60,8 +62,8 @@ def test_pressure_face_zero_tangential_velocity():
     f.step(8000)  # 48 viscous times
     z = np.arange(nz) + 0.5
     u = f.velocity_field()[0, 0, :, 0]
-    assert np.max(np.abs(u - U * (1 - z / (nz - 0.5)))) / U < 1e-9  # round-off (measured 4e-14)
-    assert np.max(np.abs(f.pressure_field())) < 1e-9  # Pa; round-off of p ~ 1e-13 Pa
+    assert np.max(np.abs(u - U * (1 - z / (nz - 0.5)))) / U < 1e-9 * ROUNDOFF  # round-off (measured 4e-14)
+    assert np.max(np.abs(f.pressure_field())) < 1e-9 * ROUNDOFF  # Pa; round-off of p ~ 1e-13 Pa
     assert abs(u[-1]) < 1e-15
 
 
@@ -90,7 +92,7 @@ def test_pressure_face_hydrostatic():
     u1 = f.velocity_field()
     f.step(1)
     u2 = f.velocity_field()
-    assert np.max(np.abs(u1 + u2)) / 2 < 1e-9, np.max(np.abs(u1 + u2)) / 2
+    assert np.max(np.abs(u1 + u2)) / 2 < 1e-9 * ROUNDOFF, np.max(np.abs(u1 + u2)) / 2
 
 
 def test_pressure_face_lets_fluid_leave():

@@ -2,7 +2,7 @@
 import numpy as np
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, params
+from lbm_helpers import DT, DX, RHO, params, ROUNDOFF
 
 
 def test_version_and_log():
@@ -61,9 +61,9 @@ def test_layer_profiles_and_units():
     pr = rng.normal(0, 1e-2, (n, n, n))
     f.set_equilibrium(velocity=v, pressure=pr)
     # fields are returned exactly as set (SI in, SI out)
-    assert np.allclose(f.velocity_field(), v, rtol=0, atol=1e-15)
-    assert np.allclose(f.pressure_field(), pr, rtol=0, atol=1e-12)
-    assert np.allclose(f.density_field(), RHO + pr / (DX / DT) ** 2 * 3, rtol=0, atol=1e-9)
+    assert np.allclose(f.velocity_field(), v, rtol=0, atol=1e-15 * ROUNDOFF)
+    assert np.allclose(f.pressure_field(), pr, rtol=0, atol=1e-12 * ROUNDOFF)
+    assert np.allclose(f.density_field(), RHO + pr / (DX / DT) ** 2 * 3, rtol=0, atol=1e-9 * ROUNDOFF)
     prof = f.layer_profiles()
     assert np.allclose(prof["z"], (np.arange(n) + 0.5) * DX)
     assert np.allclose(prof["pressure"], pr.mean(axis=(0, 1)), atol=1e-13)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, params, run_to_steady
+from lbm_helpers import DT, DX, params, run_to_steady, ROUNDOFF
 
 
 def spin_torque_error(a, L, bfl, tau=1.0):
@@ -23,8 +23,8 @@ def spin_torque_error(a, L, bfl, tau=1.0):
     T_th = -8 * np.pi * p.eta * (a * DX) ** 3 * Om / (1 - c)
     # no net force and no torque about the other axes (symmetry), relative to T/a
     scale = abs(T) / (a * DX)
-    assert np.max(np.abs(f.forces()[0])) < 1e-9 * scale
-    assert np.max(np.abs(f.torques()[0, :2])) < 1e-9 * abs(T)
+    assert np.max(np.abs(f.forces()[0])) < 1e-9 * ROUNDOFF * scale
+    assert np.max(np.abs(f.torques()[0, :2])) < 1e-9 * ROUNDOFF * abs(T)
     return T / T_th - 1
 
 

@@ -62,6 +62,7 @@ void check_shape(const py::array& a, std::vector<py::ssize_t> shape, const char*
 PYBIND11_MODULE(lbmcore, m) {
   m.doc() = "LBM fluid core (D3Q19, TRT/BGK, Guo forcing, moving spheres), SI units";
   m.attr("__version__") = LBMCORE_VERSION;
+  m.attr("population_storage") = kPopulationStorage;  // "double" or "single (float)" (CMake LBM_SINGLE)
   m.def(
       "kernel_isa", []() { return kernel_isa_name(kernel_isa()); },
       "Instruction set of the bulk kernel chosen at run time (widest supported; env LBM_ISA = v2/v3/v4 caps it).");

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -117,10 +118,19 @@ void Fluid::save(const std::string& path) const {
   for (double v : torque_prev_lat_) S.put(v);
   S.put(std::uint8_t(L_.swapped ? 1 : 0));  // version 3
   const std::uint64_t small = S.b.size();
+  // populations are written as doubles whatever the storage (pop_t): files are the same for
+  // both builds, and float -> double -> float is exact, so a single-precision run resumes exactly
+  dvector fwide;
+  const void* fdata = L_.fA.data();
+  if constexpr (!std::is_same_v<pop_t, double>) {
+    fwide.resize(L_.fA.size());
+    for (std::size_t e = 0; e < fwide.size(); ++e) fwide[e] = pop_get(L_.fA.data(), long(e), int(e / g_.N));
+    fdata = fwide.data();
+  }
   std::vector<Piece> pieces = {{&small, sizeof small},
                                {S.b.data(), S.b.size()},
                                {L_.owner.data(), L_.owner.size() * sizeof(std::int32_t)},
-                               {L_.fA.data(), L_.fA.size() * sizeof(double)}};
+                               {fdata, L_.fA.size() * sizeof(double)}};
   std::uint64_t payload = 0, hash = kOffset;
   for (const Piece& pc : pieces) {
     payload += pc.bytes;
@@ -258,7 +268,7 @@ void Fluid::load(const std::string& path) {
   for (std::size_t n = 0; n < g_.N; ++n)
     if (L_.owner[n] == kWallOwner) L_.fluid[n] = 1;  // ghosts are never masked
   {  // copy into the first-touched storage (keeps the pages with the kernel's threads)
-    double* dst = L_.fA.data();
+    pop_t* dst = L_.fA.data();
     const double* src = fA.data();
     const std::size_t layer = std::size_t(g_.PX) * g_.PY, N = g_.N;
 #pragma omp parallel for schedule(static, kLayerChunk) if (g_.interior() >= 32768)
@@ -266,7 +276,7 @@ void Fluid::load(const std::string& path) {
       const std::size_t p0 = k == 0 ? 0 : std::size_t(k + 1), p1 = k == g_.nz - 1 ? std::size_t(g_.PZ) : std::size_t(k + 2);
       for (int q = 0; q < d3q19::Q; ++q) {
         const int qd = convert_v2 ? d3q19::opp[q] : q;
-        std::copy(src + q * N + p0 * layer, src + q * N + p1 * layer, dst + qd * N + p0 * layer);
+        for (std::size_t e = p0 * layer; e < p1 * layer; ++e) pop_set(dst, long(qd * N + e), qd, src[q * N + e]);
       }
     }
   }

@@ -52,7 +52,7 @@ void require_positive(const char* name, double v, const char* unit) {
 Fluid::Fluid(const FluidParams& p) : p_(p) {
   validate_and_setup();
   L_.allocate(g_);
-  for (int q = 0; q < d3q19::Q; ++q) std::fill(L_.A(q), L_.A(q) + g_.N, d3q19::w[q]);
+  for (int q = 0; q < d3q19::Q; ++q) std::fill(L_.A(q), L_.A(q) + g_.N, pop_t(kShifted ? 0.0 : d3q19::w[q]));  // rest (pop_set of w)
   sync_owner_ghosts(L_);
   link_mask_.assign(g_.N, 0u);
   build_faces();
@@ -215,7 +215,8 @@ std::string Fluid::startup_log() const {
   const double c = units_.lattice_speed();
   o << "lbm: D3Q19, " << (p_.collision == Collision::TRT ? "TRT" : "BGK");
   if (p_.collision == Collision::TRT) o << " (Lambda = " << p_.magic << ", omega- = " << omega_minus_ << ")";
-  o << ", Guo forcing, in-place AA streaming (one copy of the populations), " << omp_get_max_threads() << " OpenMP threads, kernel "
+  o << ", Guo forcing, in-place AA streaming (one copy of the populations, " << kPopulationStorage << "), "
+    << omp_get_max_threads() << " OpenMP threads, kernel "
     << kernel_isa_name(kernel_isa()) << "\n";
   o << "lbm: lattice " << g_.nx << " x " << g_.ny << " x " << g_.nz << " nodes = " << g_.nx * p_.dx << " x "
     << g_.ny * p_.dx << " x " << g_.nz * p_.dx << " m; dx = " << p_.dx << " m, dt = " << p_.dt
@@ -399,7 +400,7 @@ void Fluid::locate_and_throw(long step_number) const {
         double rho = 0, m[3] = {0, 0, 0};
         bool finite = true;
         for (int q = 0; q < Q; ++q) {
-          const double v = L_.fA[long(n) + S.post[q]];
+          const double v = pop_get(L_.fA.data(), long(n) + S.post[q], q);
           finite = finite && std::isfinite(v);
           rho += v;
           m[0] += cx[q] * v;
@@ -431,7 +432,7 @@ void Fluid::compute_macro(const Slots& S, std::size_t n, double& rho, double u[3
   rho = 0;
   double m[3] = {0, 0, 0};
   for (int q = 0; q < Q; ++q) {
-    const double v = L_.fA[long(n) + S.post[q]];  // f*_q(n), current AA layout
+    const double v = pop_get(L_.fA.data(), long(n) + S.post[q], q);  // f*_q(n), current AA layout
     rho += v;
     m[0] += cx[q] * v;
     m[1] += cy[q] * v;
@@ -540,7 +541,7 @@ double Fluid::total_mass() const {
       for (int i = 0; i < g_.nx; ++i) {
         const std::size_t n = g_.idx(i, j, k);
         if (!L_.fluid[n]) continue;
-        for (int q = 0; q < d3q19::Q; ++q) m += L_.fA[long(n) + S.post[q]];
+        for (int q = 0; q < d3q19::Q; ++q) m += pop_get(L_.fA.data(), long(n) + S.post[q], q);
       }
   return units_.mass_to_si(m);
 }
@@ -590,7 +591,7 @@ void Fluid::set_equilibrium(const double* velocity, const double* pressure) {
           rho = 1.0;
           u[0] = u[1] = u[2] = 0.0;
         }
-        for (int q = 0; q < Q; ++q) L_.fA[long(n) + S.post[q]] = feq(q, rho, u[0], u[1], u[2]);
+        for (int q = 0; q < Q; ++q) pop_set(L_.fA.data(), long(n) + S.post[q], q, feq(q, rho, u[0], u[1], u[2]));
       }
   failed_step_ = 0;  // a complete new state
 }

@@ -9,7 +9,7 @@ namespace lbm {
 void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<ClearedNode>& uncovered) {
   using namespace d3q19;
   const Geometry& g = L.g;
-  double* f = L.fA.data();
+  pop_t* f = L.fA.data();
   const Slots SL = L.slots();  // read and write f*_q(x) of the current AA layout
   const long nu = long(uncovered.size());
   for (const ClearedNode& c : uncovered) L.owner[c.node] = -2;  // mark: not a source of density
@@ -29,7 +29,7 @@ void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<Cl
       const std::size_t m = g.idx(ii, jj, kk);
       if (L.owner[m] != -1) continue;
       double r = 0.0;
-      for (int p = 0; p < Q; ++p) r += f[long(m) + SL.post[p]];
+      for (int p = 0; p < Q; ++p) r += pop_get(f, long(m) + SL.post[p], p);
       rs += r;
       ++cnt;
     }
@@ -40,7 +40,7 @@ void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<Cl
       if (g.periodic[a]) d[a] -= g.n(a) * std::nearbyint(d[a] / g.n(a));
     double u[3];
     S.surface_velocity(d, u);
-    for (int q = 0; q < Q; ++q) f[long(n) + SL.post[q]] = feq(q, rho, u[0], u[1], u[2]);
+    for (int q = 0; q < Q; ++q) pop_set(f, long(n) + SL.post[q], q, feq(q, rho, u[0], u[1], u[2]));
   }
   for (const ClearedNode& c : uncovered) L.owner[c.node] = -1;
 }

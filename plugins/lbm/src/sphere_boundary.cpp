@@ -25,8 +25,8 @@ template <int kBlock, bool interp>
 LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, double* __restrict__ acc) {
   using namespace d3q19;
   const Geometry& g = *c.g;
-  const double* __restrict__ f = c.f;
-  double* __restrict__ fw = c.f;
+  const pop_t* __restrict__ f = c.f;
+  pop_t* __restrict__ fw = c.f;
   const std::int32_t* __restrict__ own = c.own;
   const SphereLinkRows::Tab& T = c.tab;
   const SphereLinkRows::SoA& S = c.soa;
@@ -85,10 +85,10 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
         ICC[b] = T.icc[q];
         W6[b] = T.w6[q];
         W2[b] = T.w2[q];
-        FQ[b] = f[x + T.post[q]];  // f*_q(x)
+        FQ[b] = pop_get(f, x + T.post[q], q);  // f*_q(x)
         if constexpr (interp) {
-          FQB[b] = f[x + T.postb[q]];     // f*_qbar(x)
-          FXM[b] = f[x - oq + T.post[q]];  // f*_q(x - c_q) (a valid slot; used if fluid)
+          FQB[b] = pop_get(f, x + T.postb[q], q);     // f*_qbar(x) (w_qbar = w_q)
+          FXM[b] = pop_get(f, x - oq + T.post[q], q);  // f*_q(x - c_q) (a valid slot; used if fluid)
           LOW[b] = own[x - oq] == -1 ? 1.0 : 0.0;  // x - c_q is a fluid node
         }
       }
@@ -141,7 +141,7 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
       }
       // (3) stores and sums per sphere, in link order
       for (int b = 0; b < nb; ++b) {
-        fw[lw[b]] = OF[b];
+        pop_set(fw, lw[b], lq[l0 + b], OF[b]);
         double* A = acc + 6 * ls[b];
         A[0] += OX[b];
         A[1] += OY[b];

@@ -22,7 +22,7 @@ class MovingWallFace final : public FaceBoundary {
   }
   void apply(Lattice& L) const override {
     const Geometry& g = L.g;
-    double* f = L.fA.data();
+    pop_t* f = L.fA.data();
     const Slots S = L.slots();
     const int nq = int(in_.size());
     for_face_layer(g, axis_, side_, [&](int i, int j, int k) {

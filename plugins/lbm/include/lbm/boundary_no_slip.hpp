@@ -16,7 +16,7 @@ class NoSlipFace final : public FaceBoundary {
   }
   void apply(Lattice& L) const override {
     const Geometry& g = L.g;
-    double* f = L.fA.data();
+    pop_t* f = L.fA.data();
     const Slots S = L.slots();
     for_face_layer(g, axis_, side_, [&](int i, int j, int k) {
       const long x = long(g.idx(i, j, k));

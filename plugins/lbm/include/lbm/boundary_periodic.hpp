@@ -32,7 +32,7 @@ class PeriodicAxis final : public FaceBoundary {
     // tangential axes: t1 the one with the smaller stride (inner loop, contiguous for y/z faces)
     const int a = axis_, t1 = a == 0 ? 1 : 0, t2 = a == 2 ? 1 : 2;
     const int n = g.n(a), n1 = g.n(t1), n2 = g.n(t2);
-    double* f = L.fA.data();
+    pop_t* f = L.fA.data();
     const bool sw = L.swapped;
     const std::size_t N = g.N;
     const long s1 = g.stride(t1);
@@ -63,7 +63,7 @@ class PeriodicAxis final : public FaceBoundary {
         lo[a] = -1;
         lo[t1] = -1;
         lo[t2] = v2;
-        double* row = f + g.idx(lo[0], lo[1], lo[2]);
+        pop_t* row = f + g.idx(lo[0], lo[1], lo[2]);
         for (int v1 = 0; v1 <= n1 + 1; ++v1) row[dst + v1 * s1] = row[src + v1 * s1];
       }
     }

@@ -32,7 +32,7 @@ class PressureFace final : public FaceBoundary {
   void apply(Lattice& L) const override {
     using namespace d3q19;
     const Geometry& g = L.g;
-    double* f = L.fA.data();
+    pop_t* f = L.fA.data();
     const Slots S = L.slots();
     const int a = axis_, t1 = (a + 1) % 3, t2 = (a + 2) % 3;
     const double rho = rho_w_;
@@ -44,14 +44,14 @@ class PressureFace final : public FaceBoundary {
       double s0 = 0.0, sout = 0.0, m1 = 0.0, m2 = 0.0;
       double fk[Q];
       for (int q : tang_) {
-        const double v = f[x + S.pull[q]];
+        const double v = pop_get(f, x + S.pull[q], q);
         fk[q] = v;
         s0 += v;
         m1 += c(q, t1) * v;
         m2 += c(q, t2) * v;
       }
       for (int q : out_) {
-        const double v = f[x + S.pull[q]];
+        const double v = pop_get(f, x + S.pull[q], q);
         fk[q] = v;
         sout += v;
       }
@@ -64,7 +64,7 @@ class PressureFace final : public FaceBoundary {
       for (int q : in_) {
         const double cj = cx[q] * jl[0] + cy[q] * jl[1] + cz[q] * jl[2];
         const double v = fk[opp[q]] + 6.0 * w[q] * cj + c(q, t1) * N1 + c(q, t2) * N2;
-        f[x + S.pull[q]] = v;
+        pop_set(f, x + S.pull[q], q, v);
       }
     });
   }

@@ -74,6 +74,30 @@ struct AlignedAllocator {
 };
 using dvector = std::vector<double, AlignedAllocator<double>>;
 
+// Storage type of the populations: double, or float with the CMake option LBM_SINGLE (the
+// arithmetic stays double everywhere: values are widened on load and rounded on store).
+#ifdef LBM_SINGLE
+using pop_t = float;
+#else
+using pop_t = double;
+#endif
+using pvector = std::vector<pop_t, AlignedAllocator<pop_t>>;
+constexpr const char* kPopulationStorage = sizeof(pop_t) == 4 ? "single (float, f - w stored)" : "double";
+// Single-precision storage holds f_q - w_q, the deviation from the fluid at rest (where the flow
+// signal is: float's 7 digits of f itself would leave ~1e-8 of noise against deviations of
+// 1e-6 .. 1e-3); double storage holds f_q. pop_get / pop_set convert; a copy of a slot, and
+// every update that is an affine combination with weights summing to one of populations with the
+// same w (bounce-back, moving wall, BFL interpolation, periodic copies), needs no conversion.
+constexpr bool kShifted = sizeof(pop_t) == 4;
+LBM_INLINE double pop_get(const pop_t* f, long i, int q) {
+  if constexpr (kShifted) return double(f[i]) + d3q19::w[q];
+  else return f[i];
+}
+LBM_INLINE void pop_set(pop_t* f, long i, int q, double v) {
+  if constexpr (kShifted) f[i] = pop_t(v - d3q19::w[q]);
+  else f[i] = v;
+}
+
 // Index geometry of the padded box. Interior node (i,j,k), 0 <= i < nx, has padded index
 // (i+1) + PX*((j+1) + PY*(k+1)); ghosts are i = -1 and i = nx (same for j, k).
 struct Geometry {
@@ -127,14 +151,14 @@ struct Slots {
 
 struct Lattice {
   Geometry g;
-  dvector fA;                       // populations, index q*N + n, in the layout given by `swapped`
+  pvector fA;                       // populations, index q*N + n, in the layout given by `swapped`
   bool swapped = true;              // AA layout of fA (see above); true = next step streams
   std::vector<std::int32_t> owner;  // padded: sphere id owning a solid node, -1 = fluid
   std::vector<std::uint8_t> fluid;  // padded: 1 = fluid node (kernel mask), 0 = solid
 
   void allocate(const Geometry& geom) {
     g = geom;
-    fA = dvector();
+    fA = pvector();
     fA.resize(d3q19::Q * g.N);  // uninitialised (see AlignedAllocator::construct)
     first_touch(fA.data(), d3q19::w);  // w_q = w_qbar: the rest state in either layout
     swapped = true;
@@ -143,20 +167,20 @@ struct Lattice {
   }
   // Writes value[q] into population array q, layer by layer with the kernel's schedule
   // (interior layer k with its thread; the ghost layers with the first / last interior one).
-  void first_touch(double* f, const double* value) const {
+  void first_touch(pop_t* f, const double* value) const {
     const std::size_t layer = std::size_t(g.PX) * g.PY;
 #pragma omp parallel for schedule(static, kLayerChunk) if (g.interior() >= 32768)
     for (int k = 0; k < g.nz; ++k) {
       const std::size_t p0 = k == 0 ? 0 : std::size_t(k + 1), p1 = k == g.nz - 1 ? std::size_t(g.PZ) : std::size_t(k + 2);
       for (int q = 0; q < d3q19::Q; ++q)
-        for (std::size_t n = p0 * layer; n < p1 * layer; ++n) f[std::size_t(q) * g.N + n] = value[q];
+        for (std::size_t n = p0 * layer; n < p1 * layer; ++n) pop_set(f, long(std::size_t(q) * g.N + n), q, value[q]);
     }
   }
-  double* A(int q) { return fA.data() + std::size_t(q) * g.N; }
-  const double* A(int q) const { return fA.data() + std::size_t(q) * g.N; }
+  pop_t* A(int q) { return fA.data() + std::size_t(q) * g.N; }
+  const pop_t* A(int q) const { return fA.data() + std::size_t(q) * g.N; }
   Slots slots() const { return Slots(g, swapped); }
   // f*_p(x) of the current state
-  double post(std::size_t x, int p) const { return fA[std::size_t(long(x) + slots_post(p))]; }
+  double post(std::size_t x, int p) const { return pop_get(fA.data(), long(x) + slots_post(p), p); }
   long slots_post(int p) const {
     const long N = long(g.N);
     return swapped ? d3q19::opp[p] * N : p * N + g.off[p];

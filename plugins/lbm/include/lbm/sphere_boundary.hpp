@@ -27,7 +27,7 @@ struct SphereLinkRows {
     const double *vx = nullptr, *vy = nullptr, *vz = nullptr, *wx = nullptr, *wy = nullptr, *wz = nullptr;
   };
   struct Ctx {
-    double* f = nullptr;
+    pop_t* f = nullptr;
     const std::int32_t* own = nullptr;
     const std::uint32_t* mk = nullptr;
     const Geometry* g = nullptr;

@@ -32,34 +32,48 @@ namespace detail {
 template <int VL>
 struct Vec {
   typedef double vd __attribute__((vector_size(8 * VL)));
+  typedef float vf __attribute__((vector_size(4 * VL)));
   typedef long long vl __attribute__((vector_size(8 * VL)));
 };
 
 template <class T>
-LBM_INLINE T load(const double* p) {
+LBM_INLINE T load(const pop_t* p) {
   if constexpr (std::is_same_v<T, double>) {
     return *p;
-  } else {
+  } else if constexpr (std::is_same_v<pop_t, double>) {
     T v;
     __builtin_memcpy(&v, p, sizeof v);
     return v;
+  } else {  // float storage: widen
+    typedef typename Vec<int(sizeof(T) / sizeof(double))>::vf vf;
+    vf v;
+    __builtin_memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, T);
   }
 }
 template <class T>
-LBM_INLINE void store(double* p, T v) {
-  if constexpr (std::is_same_v<T, double>) *p = v;
-  else __builtin_memcpy(p, &v, sizeof v);
+LBM_INLINE void store(pop_t* p, T v) {
+  if constexpr (std::is_same_v<T, double>) {
+    *p = pop_t(v);
+  } else if constexpr (std::is_same_v<pop_t, double>) {
+    __builtin_memcpy(p, &v, sizeof v);
+  } else {  // float storage: round
+    typedef typename Vec<int(sizeof(T) / sizeof(double))>::vf vf;
+    const vf w = __builtin_convertvector(v, vf);
+    __builtin_memcpy(p, &w, sizeof w);
+  }
 }
 
 // nodes i .. i + lanes(T) - 1 of a row: s[q][i] is read as f_q, f*_q is written to d[q][i]
 template <class T, class Coll, class Forcing>
-LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const std::uint8_t* m, int i,
+LBM_INLINE void collide_nodes(const pop_t* const* s, pop_t* const* d, const std::uint8_t* m, int i,
                               const Coll& col, const Forcing& frc, double abort_u2, T& mx, long& nb) {
   using namespace d3q19;
   T f[Q];
   static_for<Q>([&](auto Qc) {
     constexpr int q = decltype(Qc)::value;
     f[q] = load<T>(s[q] + i);
+    if constexpr (kShifted) f[q] = f[q] + w[q];
   });
   const T rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] + f[12] +
                 f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
@@ -80,7 +94,7 @@ LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const st
     const bool fl = m[i] != 0;
     static_for<Q>([&](auto Qc) {
       constexpr int q = decltype(Qc)::value;
-      d[q][i] = fl ? f[q] : w[q];
+      d[q][i] = pop_t(kShifted ? (fl ? f[q] - w[q] : 0.0) : (fl ? f[q] : w[q]));
     });
     const double u2 = fl ? (ux * ux + uy * uy + uz * uz) : 0.0;
     mx = u2 > mx ? u2 : mx;
@@ -93,7 +107,8 @@ LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const st
     const vl fl = mi != 0;  // -1 = fluid lane
     static_for<Q>([&](auto Qc) {
       constexpr int q = decltype(Qc)::value;
-      store<T>(d[q] + i, fl ? f[q] : splat<T>(w[q]));
+      if constexpr (kShifted) store<T>(d[q] + i, fl ? T(f[q] - w[q]) : splat<T>(0.0));
+      else store<T>(d[q] + i, fl ? f[q] : splat<T>(w[q]));
     });
     const T u2 = fl ? T(ux * ux + uy * uy + uz * uz) : splat<T>(0.0);
     mx = u2 > mx ? u2 : mx;
@@ -103,12 +118,12 @@ LBM_INLINE void collide_nodes(const double* const* s, double* const* d, const st
 }
 
 template <int VL, class Coll, class Forcing>
-LBM_INLINE void collide_row(const double* const* s_in, double* const* d_in, const std::uint8_t* __restrict__ m, int nx,
+LBM_INLINE void collide_row(const pop_t* const* s_in, pop_t* const* d_in, const std::uint8_t* __restrict__ m, int nx,
                             const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
   using namespace d3q19;
   typedef typename Vec<VL>::vd vd;
-  const double* s[Q];
-  double* d[Q];
+  const pop_t* s[Q];
+  pop_t* d[Q];
   for (int q = 0; q < Q; ++q) {
     s[q] = s_in[q];
     d[q] = d_in[q];
@@ -126,7 +141,7 @@ LBM_INLINE void collide_row(const double* const* s_in, double* const* d_in, cons
 
 // One z layer of the kernel (all rows j); soff/doff: read/write offsets per direction.
 struct LayerArgs {
-  double* F;
+  pop_t* F;
   const std::uint8_t* mask;
   const long* soff;
   const long* doff;
@@ -138,8 +153,8 @@ LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, i
   using namespace d3q19;
   for (int j = 0; j < a.g->ny; ++j) {
     const long base = long(a.g->idx(0, j, k));
-    const double* s[Q];
-    double* d[Q];
+    const pop_t* s[Q];
+    pop_t* d[Q];
     for (int q = 0; q < Q; ++q) {
       s[q] = a.F + base + a.soff[q];
       d[q] = a.F + base + a.doff[q];
