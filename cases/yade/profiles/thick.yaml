@@ -1,5 +1,6 @@
-# thick: the quick cross-section (L = 5 d) at the paper's bed thickness (H_s = 25 d), dense beds only:
-# for the dense creep-then-failure question (thin beds have a higher onset angle).
+# thick: the quick cross-section (L = 5 d) at the paper's bed thickness (H_s = 25 d), for the dense
+# creep-then-failure question (thin beds have a higher onset angle). Default: the dense beds; a loose
+# bed by --nu0 0.57 (97 removals, 612 s).
 # One grain is a step of ~0.0009 in nu. kn raised to keep kappa >= 1e4 at this thickness.
 
 L_d: 5.0              # cell side L / d_mean (square section, periodic x, y)
