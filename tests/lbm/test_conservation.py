@@ -1,5 +1,6 @@
 """Mass conservation in a closed box and momentum = force x time in a periodic box."""
 import numpy as np
+import pytest
 
 import lbmcore
 from lbm_helpers import DT, DX, RHO, params, ROUNDOFF
@@ -40,3 +41,40 @@ def test_momentum_equals_force_times_time():
     # round-off only (Guo forcing adds exactly F per step to sum_q f c_q)
     assert np.allclose(P, expected, rtol=1e-10 * ROUNDOFF, atol=1e-12 * ROUNDOFF * np.abs(expected).max()), (P, expected)
     assert abs(M - RHO * n ** 3 * DX ** 3) < 1e-12 * M  # and mass is unchanged
+
+
+def _moving_sphere_mass_drift(move, steps=400):
+    """Relative change of the fluid mass in a closed box (no-slip on every face) with one sphere
+    (a = 4.6 dx, half-way bounce-back) given u = 0.02 dx/dt along x, displaced or not."""
+    W = lbmcore.Face.no_slip()
+    f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}))
+    pos = np.array([[10.3, 15.1, 15.2]]) * DX
+    r = np.array([4.6 * DX])
+    vel = np.array([[0.02, 0.0, 0.0]]) * DX / DT
+    f.set_spheres(pos, r, vel=vel)
+    f.step(1)
+    m0 = f.total_mass()
+    for _ in range(steps):
+        if move:
+            pos = pos + vel * DT
+        f.set_spheres(pos, r, vel=vel)
+        f.step(1)
+    return (f.total_mass() - m0) / m0
+
+
+def test_mass_with_wall_velocity_only():
+    # the moving-wall term of bounce-back alone (sphere given a velocity, not displaced) keeps
+    # the mass to round-off (measured 7e-12 after 400 steps)
+    assert abs(_moving_sphere_mass_drift(False)) < 1e-9 * ROUNDOFF
+
+
+@pytest.mark.xfail(strict=True, reason="known defect: a sphere moving through the lattice loses fluid mass "
+                   "(-1.16e-4 of the box in 400 steps at u = 0.02 dx/dt): the nodes it covers ahead hold "
+                   "compressed fluid (rho ~ 1.02) that is dropped, the nodes it uncovers behind are refilled "
+                   "at the local mean (~0.99); see plugins/lbm/README.md, Known limitations")
+def test_mass_with_moving_sphere():
+    # a mass-conserving cover/refill would keep the drift at the level of the node-count
+    # fluctuation of the footprint (+-2 nodes of 27,000: ~1e-4 at one instant, not growing)
+    drift = _moving_sphere_mass_drift(True, steps=400)
+    drift2 = _moving_sphere_mass_drift(True, steps=800)
+    assert abs(drift2) < 1.5 * abs(drift) or abs(drift2) < 1e-5, (drift, drift2)
