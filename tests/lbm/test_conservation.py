@@ -1,6 +1,5 @@
 """Mass conservation in a closed box and momentum = force x time in a periodic box."""
 import numpy as np
-import pytest
 
 import lbmcore
 from lbm_helpers import DT, DX, RHO, params, ROUNDOFF
@@ -68,13 +67,8 @@ def test_mass_with_wall_velocity_only():
     assert abs(_moving_sphere_mass_drift(False)) < 1e-9 * ROUNDOFF
 
 
-@pytest.mark.xfail(strict=True, reason="known defect: a sphere moving through the lattice loses fluid mass "
-                   "(-1.16e-4 of the box in 400 steps at u = 0.02 dx/dt): the nodes it covers ahead hold "
-                   "compressed fluid (rho ~ 1.02) that is dropped, the nodes it uncovers behind are refilled "
-                   "at the local mean (~0.99); see plugins/lbm/README.md, Known limitations")
 def test_mass_with_moving_sphere():
-    # a mass-conserving cover/refill would keep the drift at the level of the node-count
-    # fluctuation of the footprint (+-2 nodes of 27,000: ~1e-4 at one instant, not growing)
-    drift = _moving_sphere_mass_drift(True, steps=400)
-    drift2 = _moving_sphere_mass_drift(True, steps=800)
-    assert abs(drift2) < 1.5 * abs(drift) or abs(drift2) < 1e-5, (drift, drift2)
+    # cover + refill keep the mass (refill.hpp balance_footprint_mass): measured 7e-12 after 400
+    # steps (1.16e-4, growing linearly, before the balance: the covered nodes ahead hold
+    # compressed fluid, rho ~ 1.02, the refilled ones behind get the local mean, ~0.99)
+    assert abs(_moving_sphere_mass_drift(True)) < 1e-9 * ROUNDOFF

@@ -308,7 +308,9 @@ std::size_t Fluid::n_links() const { return count_links(L_, link_mask_); }
 void Fluid::update_geometry() {
   const double t0 = omp_get_wtime();
   const bool incremental = update_flags(L_, flagged_, spheres_, uncovered_, covered_, flag_work_);
+  if (incremental) covered_excess_mass(L_, covered_, spheres_.size(), covered_mass_);
   refill_uncovered(L_, flagged_, uncovered_);  // old sphere (owner) velocity at the node
+  if (incremental) balance_footprint_mass(L_, uncovered_, covered_, covered_mass_);
   sync_owner_ghosts(L_);
   flagged_ = spheres_;
   const double t1 = omp_get_wtime();

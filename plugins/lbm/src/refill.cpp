@@ -1,5 +1,6 @@
 #include "lbm/refill.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "lbm/d3q19.hpp"
@@ -43,6 +44,65 @@ void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<Cl
     for (int q = 0; q < Q; ++q) pop_set(f, long(n) + SL.post[q], q, feq(q, rho, u[0], u[1], u[2]));
   }
   for (const ClearedNode& c : uncovered) L.owner[c.node] = -1;
+}
+
+namespace {
+inline double node_excess(const pop_t* f, const Slots& SL, std::size_t n) {
+  double m = 0.0;
+  for (int q = 0; q < d3q19::Q; ++q) m += pop_get(f, long(n) + SL.post[q], q);
+  return m - 1.0;
+}
+inline void add_rest_mass(pop_t* f, const Slots& SL, std::size_t n, double dm) {
+  for (int q = 0; q < d3q19::Q; ++q)
+    pop_set(f, long(n) + SL.post[q], q, pop_get(f, long(n) + SL.post[q], q) + d3q19::w[q] * dm);
+}
+}  // namespace
+
+void covered_excess_mass(const Lattice& L, const std::vector<std::size_t>& covered, std::size_t n_spheres,
+                         std::vector<double>& mc) {
+  mc.assign(n_spheres, 0.0);
+  const Slots SL = L.slots();
+  for (const std::size_t n : covered) {
+    const std::int32_t s = L.owner[n];
+    if (s >= 0 && std::size_t(s) < n_spheres) mc[std::size_t(s)] += node_excess(L.fA.data(), SL, n);
+  }
+}
+
+void balance_footprint_mass(Lattice& L, const std::vector<ClearedNode>& uncovered,
+                            const std::vector<std::size_t>& covered, const std::vector<double>& mc) {
+  using namespace d3q19;
+  const std::size_t ns = mc.size();
+  if (ns == 0 || (uncovered.empty() && covered.empty())) return;
+  pop_t* f = L.fA.data();
+  const Slots SL = L.slots();
+  const Geometry& g = L.g;
+  std::vector<double> dm(mc);
+  std::vector<std::vector<std::size_t>> tg(ns);  // target nodes per sphere
+  for (const ClearedNode& c : uncovered)
+    if (c.owner >= 0 && std::size_t(c.owner) < ns) {
+      dm[std::size_t(c.owner)] -= node_excess(f, SL, c.node);
+      tg[std::size_t(c.owner)].push_back(c.node);
+    }
+  const std::size_t PX = g.PX, PXY = std::size_t(g.PX) * g.PY;
+  for (const std::size_t n : covered) {
+    const std::int32_t s = L.owner[n];
+    if (s < 0 || std::size_t(s) >= ns) continue;
+    const int i = int(n % PX) - 1, j = int((n / PX) % g.PY) - 1, k = int(n / PXY) - 1;
+    for (int q = 1; q < Q; ++q) {
+      int ii = i + cx[q], jj = j + cy[q], kk = k + cz[q];
+      if (!g.wrap(0, ii) || !g.wrap(1, jj) || !g.wrap(2, kk)) continue;
+      const std::size_t m = g.idx(ii, jj, kk);
+      if (L.owner[m] == -1) tg[std::size_t(s)].push_back(m);
+    }
+  }
+  for (std::size_t s = 0; s < ns; ++s) {
+    std::vector<std::size_t>& v = tg[s];
+    if (v.empty() || dm[s] == 0.0) continue;
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    const double each = dm[s] / double(v.size());
+    for (const std::size_t m : v) add_rest_mass(f, SL, m, each);
+  }
 }
 
 }  // namespace lbm

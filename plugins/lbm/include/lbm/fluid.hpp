@@ -119,6 +119,7 @@ class Fluid {
   std::vector<std::uint32_t> link_mask_;  // per padded node: bit q = link x -> x + c_q into a sphere
   std::vector<ClearedNode> uncovered_;     // scratch of update_geometry
   std::vector<std::size_t> covered_;
+  std::vector<double> covered_mass_;       // scratch: excess fluid mass covered per sphere this flagging
   FlagScratch flag_work_;
   std::vector<double> link_work_;          // per-thread force/torque sums of the sphere links
   std::vector<double> force_lat_, torque_lat_, force_si_, torque_si_;
