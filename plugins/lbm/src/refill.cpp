@@ -77,31 +77,34 @@ void balance_footprint_mass(Lattice& L, const std::vector<ClearedNode>& uncovere
   const Slots SL = L.slots();
   const Geometry& g = L.g;
   std::vector<double> dm(mc);
-  std::vector<std::vector<std::size_t>> tg(ns);  // target nodes per sphere
+  std::vector<int> cnt(ns, 0);  // target nodes per sphere (a node may count twice: it then gets two shares)
   for (const ClearedNode& c : uncovered)
     if (c.owner >= 0 && std::size_t(c.owner) < ns) {
       dm[std::size_t(c.owner)] -= node_excess(f, SL, c.node);
-      tg[std::size_t(c.owner)].push_back(c.node);
+      ++cnt[std::size_t(c.owner)];
     }
   const std::size_t PX = g.PX, PXY = std::size_t(g.PX) * g.PY;
-  for (const std::size_t n : covered) {
-    const std::int32_t s = L.owner[n];
-    if (s < 0 || std::size_t(s) >= ns) continue;
+  auto for_fluid_neighbours = [&](std::size_t n, auto&& fn) {
     const int i = int(n % PX) - 1, j = int((n / PX) % g.PY) - 1, k = int(n / PXY) - 1;
     for (int q = 1; q < Q; ++q) {
       int ii = i + cx[q], jj = j + cy[q], kk = k + cz[q];
       if (!g.wrap(0, ii) || !g.wrap(1, jj) || !g.wrap(2, kk)) continue;
       const std::size_t m = g.idx(ii, jj, kk);
-      if (L.owner[m] == -1) tg[std::size_t(s)].push_back(m);
+      if (L.owner[m] == -1) fn(m);
     }
+  };
+  for (const std::size_t n : covered) {
+    const std::int32_t s = L.owner[n];
+    if (s >= 0 && std::size_t(s) < ns) for_fluid_neighbours(n, [&](std::size_t) { ++cnt[std::size_t(s)]; });
   }
-  for (std::size_t s = 0; s < ns; ++s) {
-    std::vector<std::size_t>& v = tg[s];
-    if (v.empty() || dm[s] == 0.0) continue;
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    const double each = dm[s] / double(v.size());
-    for (const std::size_t m : v) add_rest_mass(f, SL, m, each);
+  for (std::size_t s = 0; s < ns; ++s) dm[s] = cnt[s] > 0 ? dm[s] / cnt[s] : 0.0;  // share per target
+  for (const ClearedNode& c : uncovered)
+    if (c.owner >= 0 && std::size_t(c.owner) < ns && dm[std::size_t(c.owner)] != 0.0)
+      add_rest_mass(f, SL, c.node, dm[std::size_t(c.owner)]);
+  for (const std::size_t n : covered) {
+    const std::int32_t s = L.owner[n];
+    if (s >= 0 && std::size_t(s) < ns && dm[std::size_t(s)] != 0.0)
+      for_fluid_neighbours(n, [&](std::size_t m) { add_rest_mass(f, SL, m, dm[std::size_t(s)]); });
   }
 }
 
