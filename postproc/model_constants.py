@@ -29,13 +29,6 @@ from . import fits
 __all__ = ["fit_constants"]
 
 
-def _finite(x) -> bool:
-    try:
-        return x is not None and bool(np.isfinite(float(x)))
-    except (TypeError, ValueError):
-        return False
-
-
 def fit_constants(tab: pd.DataFrame, theta_r_deg=None, theta_main: float | None = None) -> dict:
     """See the module docstring. theta_r_deg: measured angles of repose (list, may be empty)."""
     with np.errstate(divide="ignore", invalid="ignore"):   # 2-point fits: rss/0 in fits.fit_linear

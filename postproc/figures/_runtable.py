@@ -57,8 +57,6 @@ def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None) -> dict:
         return (nan if c["value"] is None else c["value"], nan if c["err"] is None else c["err"])
 
     out = {k: pair(k) for k in ("a", "nu_star", "ab", "s", "theta_r_deg", "mu_star_r", "eps_zx_trig_mean")}
-    if theta_r_deg is not None:
-        out["theta_r_deg"] = (float(theta_r_deg), nan)
     out["mu_star"] = {float(k[len("mu_star_th"):]): pair(k) for k, c in C.items()
                       if k.startswith("mu_star_th") and c["value"] is not None}
     out["ab_theta"] = {th: out["ab"] for th in out["mu_star"]}

@@ -52,7 +52,6 @@ void require_positive(const char* name, double v, const char* unit) {
 Fluid::Fluid(const FluidParams& p) : p_(p) {
   validate_and_setup();
   L_.allocate(g_);
-  for (int q = 0; q < d3q19::Q; ++q) std::fill(L_.A(q), L_.A(q) + g_.N, pop_t(kShifted ? 0.0 : d3q19::w[q]));  // rest (pop_set of w)
   sync_owner_ghosts(L_);
   link_mask_.assign(g_.N, 0u);
   build_faces();
@@ -543,7 +542,7 @@ double Fluid::total_mass() const {
       for (int i = 0; i < g_.nx; ++i) {
         const std::size_t n = g_.idx(i, j, k);
         if (!L_.fluid[n]) continue;
-        for (int q = 0; q < d3q19::Q; ++q) m += pop_get(L_.fA.data(), long(n) + S.post[q], q);
+        m += node_density(L_.fA.data(), S, n);
       }
   return units_.mass_to_si(m);
 }

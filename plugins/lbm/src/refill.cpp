@@ -7,6 +7,20 @@
 
 namespace lbm {
 
+namespace {
+// fn(m) for every fluid (owner -1) node m among the 18 neighbours of interior node n
+template <class Fn>
+inline void for_fluid_neighbours(const Lattice& L, std::size_t n, Fn&& fn) {
+  L.g.for_neighbours(n, [&](int q, std::size_t m) {
+    if (q > 0 && L.owner[m] == -1) fn(m);
+  });
+}
+inline void add_rest_mass(pop_t* f, const Slots& SL, std::size_t n, double dm) {
+  for (int q = 0; q < d3q19::Q; ++q)
+    pop_set(f, long(n) + SL.post[q], q, pop_get(f, long(n) + SL.post[q], q) + d3q19::w[q] * dm);
+}
+}  // namespace
+
 void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<ClearedNode>& uncovered) {
   using namespace d3q19;
   const Geometry& g = L.g;
@@ -19,21 +33,14 @@ void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<Cl
   for (long t = 0; t < nu; ++t) {
     const ClearedNode& c = uncovered[t];
     const std::size_t n = c.node;
-    // interior coordinates of n
-    const std::size_t pi = n % g.PX, pj = (n / g.PX) % g.PY, pk = n / (std::size_t(g.PX) * g.PY);
-    const int i = int(pi) - 1, j = int(pj) - 1, k = int(pk) - 1;
+    int i, j, k;
+    g.coords(n, i, j, k);
     double rs = 0.0;
     int cnt = 0;
-    for (int q = 1; q < Q; ++q) {
-      int ii = i + cx[q], jj = j + cy[q], kk = k + cz[q];
-      if (!g.wrap(0, ii) || !g.wrap(1, jj) || !g.wrap(2, kk)) continue;
-      const std::size_t m = g.idx(ii, jj, kk);
-      if (L.owner[m] != -1) continue;
-      double r = 0.0;
-      for (int p = 0; p < Q; ++p) r += pop_get(f, long(m) + SL.post[p], p);
-      rs += r;
+    for_fluid_neighbours(L, n, [&](std::size_t m) {
+      rs += node_density(f, SL, m);
       ++cnt;
-    }
+    });
     const double rho = cnt ? rs / cnt : 1.0;
     const Sphere& S = spheres[c.owner];
     double d[3] = {(i + 0.5) - S.x[0], (j + 0.5) - S.x[1], (k + 0.5) - S.x[2]};
@@ -46,56 +53,32 @@ void refill_uncovered(Lattice& L, const SphereSet& spheres, const std::vector<Cl
   for (const ClearedNode& c : uncovered) L.owner[c.node] = -1;
 }
 
-namespace {
-inline double node_excess(const pop_t* f, const Slots& SL, std::size_t n) {
-  double m = 0.0;
-  for (int q = 0; q < d3q19::Q; ++q) m += pop_get(f, long(n) + SL.post[q], q);
-  return m - 1.0;
-}
-inline void add_rest_mass(pop_t* f, const Slots& SL, std::size_t n, double dm) {
-  for (int q = 0; q < d3q19::Q; ++q)
-    pop_set(f, long(n) + SL.post[q], q, pop_get(f, long(n) + SL.post[q], q) + d3q19::w[q] * dm);
-}
-}  // namespace
-
 void covered_excess_mass(const Lattice& L, const std::vector<std::size_t>& covered, std::size_t n_spheres,
                          std::vector<double>& mc) {
   mc.assign(n_spheres, 0.0);
   const Slots SL = L.slots();
   for (const std::size_t n : covered) {
     const std::int32_t s = L.owner[n];
-    if (s >= 0 && std::size_t(s) < n_spheres) mc[std::size_t(s)] += node_excess(L.fA.data(), SL, n);
+    if (s >= 0 && std::size_t(s) < n_spheres) mc[std::size_t(s)] += node_density(L.fA.data(), SL, n) - 1.0;
   }
 }
 
 void balance_footprint_mass(Lattice& L, const std::vector<ClearedNode>& uncovered,
                             const std::vector<std::size_t>& covered, const std::vector<double>& mc) {
-  using namespace d3q19;
   const std::size_t ns = mc.size();
   if (ns == 0 || (uncovered.empty() && covered.empty())) return;
   pop_t* f = L.fA.data();
   const Slots SL = L.slots();
-  const Geometry& g = L.g;
   std::vector<double> dm(mc);
   std::vector<int> cnt(ns, 0);  // target nodes per sphere (a node may count twice: it then gets two shares)
   for (const ClearedNode& c : uncovered)
     if (c.owner >= 0 && std::size_t(c.owner) < ns) {
-      dm[std::size_t(c.owner)] -= node_excess(f, SL, c.node);
+      dm[std::size_t(c.owner)] -= node_density(f, SL, c.node) - 1.0;
       ++cnt[std::size_t(c.owner)];
     }
-  const std::size_t PX = g.PX, PXY = std::size_t(g.PX) * g.PY;
-  auto for_fluid_neighbours = [&](std::size_t n, auto&& fn) {
-    const int i = int(n % PX) - 1, j = int((n / PX) % g.PY) - 1, k = int(n / PXY) - 1;
-    for (int q = 1; q < Q; ++q) {
-      int ii = i + cx[q], jj = j + cy[q], kk = k + cz[q];
-      if (!g.wrap(0, ii) || !g.wrap(1, jj) || !g.wrap(2, kk)) continue;
-      const std::size_t m = g.idx(ii, jj, kk);
-      if (L.owner[m] == -1) fn(m);
-    }
-  };
   for (const std::size_t n : covered) {
     const std::int32_t s = L.owner[n];
-    if (s >= 0 && std::size_t(s) < ns) for_fluid_neighbours(n, [&](std::size_t) { ++cnt[std::size_t(s)]; });
+    if (s >= 0 && std::size_t(s) < ns) for_fluid_neighbours(L, n, [&](std::size_t) { ++cnt[std::size_t(s)]; });
   }
   for (std::size_t s = 0; s < ns; ++s) dm[s] = cnt[s] > 0 ? dm[s] / cnt[s] : 0.0;  // share per target
   for (const ClearedNode& c : uncovered)
@@ -104,7 +87,7 @@ void balance_footprint_mass(Lattice& L, const std::vector<ClearedNode>& uncovere
   for (const std::size_t n : covered) {
     const std::int32_t s = L.owner[n];
     if (s >= 0 && std::size_t(s) < ns && dm[std::size_t(s)] != 0.0)
-      for_fluid_neighbours(n, [&](std::size_t m) { add_rest_mass(f, SL, m, dm[std::size_t(s)]); });
+      for_fluid_neighbours(L, n, [&](std::size_t m) { add_rest_mass(f, SL, m, dm[std::size_t(s)]); });
   }
 }
 

@@ -17,17 +17,8 @@ void build_link_masks(const Lattice& L, std::vector<std::uint32_t>& mask) {
 
 namespace {
 inline void refresh_around(const Lattice& L, std::size_t n, std::uint32_t* mask) {
-  using namespace d3q19;
-  const Geometry& g = L.g;
-  const std::size_t PX = g.PX, PXY = std::size_t(g.PX) * g.PY;
-  const int i = int(n % PX) - 1, j = int((n / PX) % g.PY) - 1, k = int(n / PXY) - 1;
-  for (int q = 0; q < Q; ++q) {
-    int ii = i + cx[q], jj = j + cy[q], kk = k + cz[q];
-    if (!g.wrap(0, ii) || !g.wrap(1, jj) || !g.wrap(2, kk)) continue;
-    const std::size_t m = g.idx(ii, jj, kk);
-    // several threads may refresh the same node: they store the same value
-    __atomic_store_n(mask + m, link_mask(L, m), __ATOMIC_RELAXED);
-  }
+  // several threads may refresh the same node: they store the same value
+  L.g.for_neighbours(n, [&](int, std::size_t m) { __atomic_store_n(mask + m, link_mask(L, m), __ATOMIC_RELAXED); });
 }
 }  // namespace
 

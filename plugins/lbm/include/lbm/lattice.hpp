@@ -112,6 +112,23 @@ struct Geometry {
     N = std::size_t(PX) * PY * PZ;
     for (int q = 0; q < d3q19::Q; ++q) off[q] = d3q19::cx[q] + long(PX) * (d3q19::cy[q] + long(PY) * d3q19::cz[q]);
   }
+  // interior coordinates (i, j, k) of padded index n (inverse of idx)
+  void coords(std::size_t n, int& i, int& j, int& k) const {
+    i = int(n % std::size_t(PX)) - 1;
+    j = int((n / std::size_t(PX)) % std::size_t(PY)) - 1;
+    k = int(n / (std::size_t(PX) * PY)) - 1;
+  }
+  // fn(q, m) for the node m = n + c_q, q = 0 .. 18 (q = 0: n itself), of interior node n, wrapped
+  // along periodic axes; neighbours beyond a non-periodic face are skipped
+  template <class Fn>
+  void for_neighbours(std::size_t n, Fn&& fn) const {
+    int i, j, k;
+    coords(n, i, j, k);
+    for (int q = 0; q < d3q19::Q; ++q) {
+      int ii = i + d3q19::cx[q], jj = j + d3q19::cy[q], kk = k + d3q19::cz[q];
+      if (wrap(0, ii) && wrap(1, jj) && wrap(2, kk)) fn(q, idx(ii, jj, kk));
+    }
+  }
   std::size_t idx(int i, int j, int k) const {
     return std::size_t(i + 1) + std::size_t(PX) * (std::size_t(j + 1) + std::size_t(PY) * std::size_t(k + 1));
   }
@@ -148,6 +165,13 @@ struct Slots {
     }
   }
 };
+
+// Density (sum of the populations) of node n in the AA layout S.
+inline double node_density(const pop_t* f, const Slots& S, std::size_t n) {
+  double m = 0.0;
+  for (int q = 0; q < d3q19::Q; ++q) m += pop_get(f, long(n) + S.post[q], q);
+  return m;
+}
 
 struct Lattice {
   Geometry g;
