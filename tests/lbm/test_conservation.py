@@ -42,23 +42,23 @@ def test_momentum_equals_force_times_time():
     assert abs(M - RHO * n ** 3 * DX ** 3) < 1e-12 * M  # and mass is unchanged
 
 
-def _moving_sphere_mass_drift(move, steps=400):
+def _moving_sphere_mass_drift(move, steps=400, interpolated=False):
     """Relative change of the fluid mass in a closed box (no-slip on every face) with one sphere
-    (a = 4.6 dx, half-way bounce-back) given u = 0.02 dx/dt along x, displaced or not."""
+    (a = 4.6 dx, half-way or BFL bounce-back) given u = 0.02 dx/dt along x, displaced or not."""
     W = lbmcore.Face.no_slip()
-    f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}))
+    f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}, interpolated_bb=interpolated))
     pos = np.array([[10.3, 15.1, 15.2]]) * DX
     r = np.array([4.6 * DX])
     vel = np.array([[0.02, 0.0, 0.0]]) * DX / DT
     f.set_spheres(pos, r, vel=vel)
     f.step(1)
-    m0 = f.total_mass()
+    m0 = f.total_mass() - f.bfl_pending_mass()
     for _ in range(steps):
         if move:
             pos = pos + vel * DT
         f.set_spheres(pos, r, vel=vel)
         f.step(1)
-    return (f.total_mass() - m0) / m0
+    return (f.total_mass() - f.bfl_pending_mass() - m0) / m0
 
 
 def test_mass_with_wall_velocity_only():
@@ -72,3 +72,37 @@ def test_mass_with_moving_sphere():
     # steps (1.16e-4, growing linearly, before the balance: the covered nodes ahead hold
     # compressed fluid, rho ~ 1.02, the refilled ones behind get the local mean, ~0.99)
     assert abs(_moving_sphere_mass_drift(True)) < 1e-9 * ROUNDOFF
+
+
+def test_mass_with_bfl_sphere():
+    # BFL's interpolated populations are not mass neutral by themselves: before the per-sphere
+    # balance (bfl_mass_balance.hpp) this box lost 1.7e-5 of its mass in 400 steps, growing
+    # linearly, moving sphere or not. The balance takes out next step what a step put in, so the
+    # mass less the one step's excess still pending is conserved to round-off (measured 2e-14 /
+    # 3e-14 with / without displacement); the round-off bound as for half-way above.
+    for move in (False, True):
+        assert abs(_moving_sphere_mass_drift(move, interpolated=True)) < 1e-9 * ROUNDOFF, move
+
+
+def test_bfl_pending_mass_stays_one_step():
+    # the mass in the fluid itself differs from the conserved sum only by the pending excess of
+    # one step, which does not grow: measured 1.1e-6 of the box in the first two steps (the
+    # impulsive start of the wall velocity), then 2e-8 .. 1.8e-7, 6.6e-8 at step 400; the mass
+    # itself changes by the same (without the balance: -1.7e-5 at step 400, growing linearly)
+    W = lbmcore.Face.no_slip()
+    f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}, interpolated_bb=True))
+    pos, r = np.array([[10.3, 15.1, 15.2]]) * DX, np.array([4.6 * DX])
+    vel = np.array([[0.02, 0.0, 0.0]]) * DX / DT
+    f.set_spheres(pos, r, vel=vel)
+    f.step(1)  # the first flagging removes the sphere's volume from the fluid
+    m0 = f.total_mass()
+    pend = []
+    for n in range(400):
+        pos = pos + vel * DT
+        f.set_spheres(pos, r, vel=vel)
+        f.step(1)
+        pend.append(f.bfl_pending_mass() / m0)
+    pend = np.abs(pend)
+    assert pend.max() > 1e-7  # BFL did put mass in (the balance has work to do)
+    assert pend[50:].max() < 5e-7, pend[50:].max()  # afterwards one step's excess, small
+    assert abs(f.total_mass() - m0) / m0 < 3e-6  # 1.7e-5 without the balance

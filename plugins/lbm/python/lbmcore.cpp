@@ -224,6 +224,8 @@ PYBIND11_MODULE(lbmcore, m) {
         return d;
       }, "per z-layer: z [m], mean excess pressure [Pa] and velocity [m/s] over fluid nodes, solid fraction")
       .def("total_mass", &Fluid::total_mass)
+      .def("bfl_pending_mass", &Fluid::bfl_pending_mass,
+           "[kg] mass the BFL links put in and take out next step (total_mass() - this is conserved)")
       .def("total_momentum", &Fluid::total_momentum)
       .def(
           "set_equilibrium",

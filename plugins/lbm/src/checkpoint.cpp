@@ -117,6 +117,9 @@ void Fluid::save(const std::string& path) const {
   for (double v : force_prev_lat_) S.put(v);
   for (double v : torque_prev_lat_) S.put(v);
   S.put(std::uint8_t(L_.swapped ? 1 : 0));  // version 3
+  S.put(std::uint64_t(bfl_mass_.debt.size()));  // version 4: BFL mass balance
+  for (double v : bfl_mass_.debt) S.put(v);
+  for (double v : bfl_mass_.last_links) S.put(v);
   const std::uint64_t small = S.b.size();
   // populations are written as doubles whatever the storage (pop_t): files are the same for
   // both builds, and float -> double -> float is exact, so a single-precision run resumes exactly
@@ -255,6 +258,12 @@ void Fluid::load(const std::string& path) {
   // version 2: two-grid layout (f*_q(x) in slot q at x) == swapped AA layout up to q <-> qbar
   const bool swapped = version >= 3 ? S.get<std::uint8_t>() != 0 : true;
   const bool convert_v2 = version < 3;
+  BflMassBalance bfl;  // before version 4: starts afresh (the leak of one step is not carried)
+  if (version >= 4) {
+    bfl.resize(S.get<std::uint64_t>());
+    for (auto& v : bfl.debt) v = S.get<double>();
+    for (auto& v : bfl.last_links) v = S.get<double>();
+  }
   // ---- commit (nothing above modified the fluid)
   step_ = step;
   max_mach_ = mm;
@@ -288,6 +297,7 @@ void Fluid::load(const std::string& path) {
   torque_si_ = std::move(Ts);
   force_prev_lat_ = std::move(Fp);
   torque_prev_lat_ = std::move(Tp);
+  bfl_mass_ = std::move(bfl);
   set_body_accel(acc[0], acc[1], acc[2]);
   build_link_masks(L_, link_mask_);
   geometry_dirty_ = dirty;

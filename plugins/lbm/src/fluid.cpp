@@ -340,7 +340,7 @@ void Fluid::step(int nsteps) {
     for (int a = 0; a < np; ++a) pre_faces_[L_.swapped ? a : np - 1 - a]->apply(L_);
     for (std::size_t a = np; a < pre_faces_.size(); ++a) pre_faces_[a]->apply(L_);
     double t1 = omp_get_wtime();
-    apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, force_lat_, torque_lat_, link_work_);
+    apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, bfl_mass_, force_lat_, torque_lat_, link_work_);
     double t2 = omp_get_wtime();
     for (auto& fb : post_faces_) fb->apply(L_);
     double t3 = omp_get_wtime();
@@ -547,6 +547,12 @@ double Fluid::total_mass() const {
   return units_.mass_to_si(m);
 }
 
+double Fluid::bfl_pending_mass() const {
+  double m = 0;
+  for (double v : bfl_mass_.debt) m += v;
+  return units_.mass_to_si(m);
+}
+
 std::array<double, 3> Fluid::total_momentum() const {
   const Slots S = L_.slots();
   double px = 0, py = 0, pz = 0;
@@ -595,6 +601,7 @@ void Fluid::set_equilibrium(const double* velocity, const double* pressure) {
         for (int q = 0; q < Q; ++q) pop_set(L_.fA.data(), long(n) + S.post[q], q, feq(q, rho, u[0], u[1], u[2]));
       }
   failed_step_ = 0;  // a complete new state
+  bfl_mass_ = BflMassBalance{};  // nothing pending in it
 }
 
 }  // namespace lbm

@@ -19,10 +19,13 @@ namespace {
 // (2a) the owners, sphere data and populations are gathered into contiguous arrays, (2b) every
 // link is evaluated in a loop without branches (SIMD, one lane per link), (3) the bounced
 // populations are stored and the momentum exchanged is summed per sphere, in link order
-// (deterministic). Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the
+// (deterministic). With BFL each link's incoming population is lowered by its sphere's mass
+// shift (bfl_mass_balance.hpp) and the excess over half-way and the link count are summed per
+// sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the
 // value read at a solid x - c_q is discarded), so the split changes no result.
 template <int kBlock, bool interp>
 LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, double* __restrict__ acc) {
+  constexpr int kA = SphereLinkRows::kAcc;
   using namespace d3q19;
   const Geometry& g = *c.g;
   const pop_t* __restrict__ f = c.f;
@@ -43,6 +46,7 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
   // inputs of the SIMD stage (contiguous per batch) and its outputs
   alignas(64) double D0[kB], D1[kB], D2[kB], R2[kB], C0[kB], C1[kB], C2[kB], CC[kB], ICC[kB], W6[kB], W2[kB];
   alignas(64) double VX[kB], VY[kB], VZ[kB], WX[kB], WY[kB], WZ[kB], FQ[kB], FQB[kB], FXM[kB], LOW[kB];
+  alignas(64) double SH[kB], OD[kB];
   alignas(64) double OF[kB], OX[kB], OY[kB], OZ[kB], TX[kB], TY[kB], TZ[kB];
   std::int32_t ls[kB];
   long lw[kB];
@@ -90,6 +94,7 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
           FQB[b] = pop_get(f, x + T.postb[q], q);     // f*_qbar(x) (w_qbar = w_q)
           FXM[b] = pop_get(f, x - oq + T.post[q], q);  // f*_q(x - c_q) (a valid slot; used if fluid)
           LOW[b] = own[x - oq] == -1 ? 1.0 : 0.0;  // x - c_q is a fluid node
+          SH[b] = S.shift[s];
         }
       }
       // (2b) arithmetic, one SIMD lane per link, no branches
@@ -125,6 +130,8 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
           const double lo = 2.0 * qf * fq + (1.0 - 2.0 * qf) * FXM[b] - W6[b] * cu;
           const double flo = LOW[b] != 0.0 ? lo : fbb;
           fin = qf >= 0.5 ? hi : flo;
+          OD[b] = fin - fbb;  // BFL's mass excess over half-way on this link
+          fin -= SH[b];       // less the sphere's share of the excess not yet taken out
         }
         // momentum exchange (momentum_exchange.hpp), force on the sphere, less the reference
         // pressure's share 2 w_q rho0 c_q (rho0 = 1): exactly zero summed over a sphere wetted
@@ -142,13 +149,17 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
       // (3) stores and sums per sphere, in link order
       for (int b = 0; b < nb; ++b) {
         pop_set(fw, lw[b], lq[l0 + b], OF[b]);
-        double* A = acc + 6 * ls[b];
+        double* A = acc + kA * ls[b];
         A[0] += OX[b];
         A[1] += OY[b];
         A[2] += OZ[b];
         A[3] += TX[b];
         A[4] += TY[b];
         A[5] += TZ[b];
+        if constexpr (interp) {
+          A[6] += OD[b];
+          A[7] += 1.0;
+        }
       }
     }
   }
@@ -169,7 +180,7 @@ void apply_row_v2(const SphereLinkRows::Ctx& c, int j, int k, double* acc) {
 }  // namespace
 
 void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                           bool interpolated, std::vector<double>& work_, int nthreads) {
+                           bool interpolated, const double* bfl_shift, std::vector<double>& work_, int nthreads) {
   const Geometry& g = L.g;
   ns = spheres.size();
   active = ns > 0 && mask.size() == g.N;
@@ -202,13 +213,14 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
     c.hL[a] = 0.5 * g.n(a);
   }
   nt = nthreads < 1 ? 1 : nthreads;
-  const std::size_t nacc = std::size_t(nt) * (6 * ns + 8);
+  const std::size_t nacc = std::size_t(nt) * (kAcc * ns + 8);
   work_.resize(nacc + 10 * ns);
   work = work_.data();
   std::fill(work_.begin(), work_.begin() + nacc, 0.0);
   double* so = work + nacc;  // sphere data in SoA, lattice units (v = w = 0 for fixed spheres)
   const double** dst[10] = {&c.soa.x, &c.soa.y, &c.soa.z, &c.soa.r2, &c.soa.vx, &c.soa.vy, &c.soa.vz, &c.soa.wx, &c.soa.wy, &c.soa.wz};
   for (int m = 0; m < 10; ++m) *dst[m] = so + m * ns;
+  c.soa.shift = bfl_shift;
   for (std::size_t s = 0; s < ns; ++s) {
     const Sphere& S = spheres[s];
     const double z = S.fixed ? 0.0 : 1.0;
@@ -225,37 +237,53 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
 
 void SphereLinkRows::row(int j, int k, int tid) const {
   if (!active) return;
-  row_fn(c, j, k, work + std::size_t(tid) * (6 * ns + 8));
+  row_fn(c, j, k, work + std::size_t(tid) * (kAcc * ns + 8));
 }
 
-void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, double* bc_seconds) const {
+void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl,
+                            double* bc_seconds) const {
   F.assign(3 * ns, 0.0);
   T.assign(3 * ns, 0.0);
+  if (bfl) {
+    bfl->excess.assign(ns, 0.0);
+    bfl->links.assign(ns, 0.0);
+  }
   double tsum = 0.0;
   for (int t = 0; t < nt; ++t) {
-    const double* acc = work + std::size_t(t) * (6 * ns + 8);
-    for (std::size_t s = 0; s < ns; ++s)
+    const double* acc = work + std::size_t(t) * (kAcc * ns + 8);
+    for (std::size_t s = 0; s < ns; ++s) {
       for (int a = 0; a < 3; ++a) {
-        F[3 * s + a] += acc[6 * s + a];
-        T[3 * s + a] += acc[6 * s + 3 + a];
+        F[3 * s + a] += acc[kAcc * s + a];
+        T[3 * s + a] += acc[kAcc * s + 3 + a];
       }
-    tsum += acc[6 * ns];
+      if (bfl) {
+        bfl->excess[s] += acc[kAcc * s + 6];
+        bfl->links[s] += acc[kAcc * s + 7];
+      }
+    }
+    tsum += acc[kAcc * ns];
   }
   if (bc_seconds) *bc_seconds = tsum / nt;
 }
 
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                        bool interpolated, std::vector<double>& F, std::vector<double>& T, std::vector<double>& work) {
+                        bool interpolated, BflMassBalance& bfl, std::vector<double>& F, std::vector<double>& T,
+                        std::vector<double>& work) {
   const Geometry& g = L.g;
   SphereLinkRows R;
   const int nt = omp_get_max_threads();
-  R.setup(L, spheres, mask, interpolated, work, nt);
+  if (interpolated) {
+    bfl.resize(spheres.size());
+    bfl.before_links();
+  }
+  R.setup(L, spheres, mask, interpolated, interpolated ? bfl.shift.data() : nullptr, work, nt);
   if (R.active) {
 #pragma omp parallel for schedule(static, 2) num_threads(nt) if (g.interior() >= 32768)
     for (int k = 0; k < g.nz; ++k)
       for (int j = 0; j < g.ny; ++j) R.row(j, k, omp_get_thread_num());
   }
-  R.finish(F, T, nullptr);
+  R.finish(F, T, interpolated && R.active ? &bfl : nullptr, nullptr);
+  if (interpolated && R.active) bfl.after_links();
 }
 
 }  // namespace lbm

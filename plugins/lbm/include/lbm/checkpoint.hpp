@@ -4,7 +4,8 @@
 //           parameter block (doubles/ints that must match the loading Fluid)
 //   payload: step count, max Mach seen, spheres, owner field, populations fA (padded grid),
 //            last forces and torques; version 3 adds the AA layout flag (u8 swapped) at the
-//            end of the small block.
+//            end of the small block; version 4 then the BFL mass balance (u64 n, n doubles
+//            of debt, n doubles of last link counts: bfl_mass_balance.hpp).
 // Version 2 files (two-grid pull scheme: f*_q(x) in slot q at x) are still read: they are
 // converted to the swapped AA layout (slot qbar at x), which continues the run identically.
 // Written to "<path>.tmp" then renamed over <path> (a killed run never leaves a file that
@@ -16,7 +17,7 @@
 namespace lbm {
 namespace checkpoint {
 constexpr char kMagic[8] = {'L', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
-constexpr std::uint32_t kVersion = 3;  // 2: published forces and previous-step sums; 3: AA layout
+constexpr std::uint32_t kVersion = 4;  // 2: published forces and previous-step sums; 3: AA layout; 4: BFL mass
 constexpr std::uint32_t kOldestVersion = 2;  // oldest version load() reads
 }  // namespace checkpoint
 }  // namespace lbm

@@ -82,6 +82,9 @@ class Fluid {
   std::vector<std::uint8_t> solid_field() const;  // 1 = inside a sphere
   LayerProfiles layer_profiles() const;
   double total_mass() const;                   // [kg] over fluid nodes
+  // [kg] BFL excess mass the sphere links put in and have not yet taken out (bfl_mass_balance.hpp):
+  // total_mass() - bfl_pending_mass() is what the links conserve; 0 with half-way bounce-back
+  double bfl_pending_mass() const;
   std::array<double, 3> total_momentum() const;  // [kg m/s] over fluid nodes, sum rho u dx^3
 
   // ---- state
@@ -122,6 +125,7 @@ class Fluid {
   std::vector<double> covered_mass_;       // scratch: excess fluid mass covered per sphere this flagging
   FlagScratch flag_work_;
   std::vector<double> link_work_;          // per-thread force/torque sums of the sphere links
+  BflMassBalance bfl_mass_;                // BFL links' mass balance per sphere (checkpointed)
   std::vector<double> force_lat_, torque_lat_, force_si_, torque_si_;
   std::vector<double> force_prev_lat_, torque_prev_lat_;  // last step's (for average_forces)
   void publish_forces();  // force_si_/torque_si_ from the lattice sums (+ previous step)

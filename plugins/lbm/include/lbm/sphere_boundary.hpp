@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "lbm/bfl_mass_balance.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/lattice.hpp"
 #include "lbm/particles.hpp"
@@ -25,6 +26,7 @@ struct SphereLinkRows {
   struct SoA {  // the spheres, lattice units, one array per component (in the work buffer)
     const double *x = nullptr, *y = nullptr, *z = nullptr, *r2 = nullptr;
     const double *vx = nullptr, *vy = nullptr, *vz = nullptr, *wx = nullptr, *wy = nullptr, *wz = nullptr;
+    const double* shift = nullptr;  // BFL only: per sphere, subtracted from every incoming population
   };
   struct Ctx {
     pop_t* f = nullptr;
@@ -41,17 +43,20 @@ struct SphereLinkRows {
   std::size_t ns = 0;
   int nt = 1;
   bool active = false;
-  double* work = nullptr;  // nt x (6 ns + 8): Fx Fy Fz Tx Ty Tz per sphere, then padding; then the SoA
+  static constexpr int kAcc = 8;  // per sphere and thread: Fx Fy Fz Tx Ty Tz, BFL excess, link count
+  double* work = nullptr;  // nt x (kAcc ns + 8): the sums per sphere, then padding; then the SoA
 
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
-             std::vector<double>& work_, int nthreads);
+             const double* bfl_shift, std::vector<double>& work_, int nthreads);
   void row(int j, int k, int tid) const;  // all links of row (j, k)
-  void finish(std::vector<double>& F, std::vector<double>& T, double* bc_seconds) const;
+  void finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl, double* bc_seconds) const;
 };
 
 // F, T: 3 * n_spheres, lattice units, overwritten (force and torque on each sphere).
-// work: scratch (per-thread sums), reused between calls.
+// work: scratch (per-thread sums), reused between calls. bfl: the BFL mass balance (used and
+// updated only when interpolated; bfl_mass_balance.hpp).
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                        bool interpolated, std::vector<double>& F, std::vector<double>& T, std::vector<double>& work);
+                        bool interpolated, BflMassBalance& bfl, std::vector<double>& F, std::vector<double>& T,
+                        std::vector<double>& work);
 
 }  // namespace lbm
