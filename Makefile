@@ -26,11 +26,16 @@ shell:
 BUILD ?= build
 JOBS ?= 2
 
+# $(call cmake_build,DIR,EXTRA CMAKE OPTIONS): configure (log kept in DIR) and build
+define cmake_build
+	@mkdir -p $(1)
+	cmake -S plugins -B $(1) -G Ninja -DCMAKE_BUILD_TYPE=Release $(2) > $(1)/configure.log 2>&1 \
+	  || { tail -n 30 $(1)/configure.log; exit 1; }
+	cmake --build $(1) -j $(JOBS)
+endef
+
 build-inside:
-	@mkdir -p $(BUILD)
-	cmake -S plugins -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release > $(BUILD)/configure.log 2>&1 \
-	  || { tail -n 30 $(BUILD)/configure.log; exit 1; }
-	cmake --build $(BUILD) -j $(JOBS)
+	$(call cmake_build,$(BUILD),)
 
 test-inside: build-inside test-single-inside
 	python -m pytest tests
@@ -38,11 +43,7 @@ test-inside: build-inside test-single-inside
 # the LBM core's validation suite on the single-precision build (CMake LBM_SINGLE=ON: float
 # populations; round-off tolerances scaled by tests/lbm/lbm_helpers.ROUNDOFF)
 test-single-inside:
-	@mkdir -p $(BUILD)-single
-	cmake -S plugins -B $(BUILD)-single -G Ninja -DCMAKE_BUILD_TYPE=Release -DLBM_SINGLE=ON \
-	  -DLBM_BUILD_YADE=OFF -DLBM_BUILD_LIGGGHTS=OFF > $(BUILD)-single/configure.log 2>&1 \
-	  || { tail -n 30 $(BUILD)-single/configure.log; exit 1; }
-	cmake --build $(BUILD)-single -j $(JOBS)
+	$(call cmake_build,$(BUILD)-single,-DLBM_SINGLE=ON -DLBM_BUILD_YADE=OFF -DLBM_BUILD_LIGGGHTS=OFF)
 	PYTHONPATH=$(CURDIR)/$(BUILD)-single/python:$(PYTHONPATH) python -m pytest -p no:cacheprovider tests/lbm
 
 demo-inside: build-inside
