@@ -1,7 +1,7 @@
 """Dry preparation of the beds of the study (SPEC section 4), YADE.
 
     yade -n -x cases/yade/prepare.py --profile quick --out results/quick/beds \
-         [--nu0 0.56 0.57 ... 0.63] [--seed 1]
+         [--nu0 0.56 0.57 ... 0.63] [--seed 1] [--set margin_d=7 ...]
 
 1. Periodic cell L_x = L_y = L, a flat floor (z = 0) carrying one layer of immobile grains
    (a random dense 2D packing, area fraction `base_area_fraction`, each grain touching
@@ -118,12 +118,19 @@ def available_profiles():
     return sorted(p.stem for p in PROFILE_DIR.glob("*.yaml"))
 
 
-def load_profile(name):
+def load_profile(name, overrides=()):
+    """The profile's parameters, with --set KEY=VALUE overrides applied before the checks."""
     import yaml
     path = PROFILE_DIR / f"{name}.yaml"
     if not path.is_file():
         fail(f"--profile = {name!r} unknown; allowed: {', '.join(available_profiles())}")
     prof = yaml.safe_load(path.read_text()) or {}
+    for item in overrides:
+        k, eq, v = item.partition("=")
+        if not eq or k not in PROFILE_KEYS:
+            fail(f"--set {item!r}: unknown parameter {k!r}; allowed: KEY=VALUE with KEY one of "
+                 f"{', '.join(PROFILE_KEYS)}")
+        prof[k] = yaml.safe_load(v)
     for k, (typ, ok, meaning) in PROFILE_KEYS.items():
         if k not in prof:
             fail(f"profile {name}: key {k} missing ({meaning})")
@@ -133,7 +140,7 @@ def load_profile(name):
         except (TypeError, ValueError):
             fail(f"profile {name}: {k} = {prof[k]!r} is not a {typ.__name__} ({meaning})")
         if not ok(v):
-            fail(f"profile {name}: {k} = {v} out of range ({meaning})")
+            fail(f"profile {name}: {k} = {v} out of range; allowed: {meaning}")
         prof[k] = v
     prof["name"] = name
     return prof
@@ -154,11 +161,13 @@ ap.add_argument("--profile", default="quick", help=f"parameter set ({', '.join(a
 ap.add_argument("--out", required=True, help="output folder (created; its parent must exist)")
 ap.add_argument("--nu0", type=float, nargs="+", default=None, help="target packing fractions (default: the profile's)")
 ap.add_argument("--seed", type=int, default=1, help="random seed, >= 0")
+ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                help="override a parameter of the profile (repeatable), e.g. --set margin_d=7")
 ap.add_argument("--quiet", action="store_true", help="less progress output")
 ap.add_argument("--trace", type=int, default=0, help="print the relaxation state every TRACE steps (diagnostics)")
 args = ap.parse_args(sys.argv[1:])
 
-P = load_profile(args.profile)
+P = load_profile(args.profile, args.set)
 if args.seed < 0:
     fail(f"--seed = {args.seed} must be >= 0")
 targets = sorted(set(round(v, 6) for v in (args.nu0 if args.nu0 is not None else P["nu_default"])))
@@ -467,7 +476,7 @@ for nu0 in targets:
 # ----------------------------------------------------------------- write (atomic, all at the end)
 version = code_version()
 prep_params = {k: P[k] for k in PROFILE_KEYS}
-prep_params.update({"profile": P["name"], "d_min": d_min, "d_max": d_max, "L": L, "H_s_nominal": H_s,
+prep_params.update({"profile": P["name"], "overrides": list(args.set), "d_min": d_min, "d_max": d_max, "L": L, "H_s_nominal": H_s,
                     "gamma_n": gamma_n, "kt": kt, "dt": dt, "t_contact_min_pair": t_contact,
                     "kappa": kappa, "sigma_zz_dry_base": sigma_zz, "N_drop": N_drop, "N_base": len(base_ids),
                     "relax_criterion": "max_i |F_i + m_i g| / mean |f_contact| < relax_tol (YADE unbalancedForce(True))",

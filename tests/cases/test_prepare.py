@@ -103,6 +103,8 @@ def test_smoke_summary(smoke):
     (["--nu0", "0.40", "0.58"], "--nu0"),
     (["--seed", "-1"], "--seed"),
     (["--nu0", "abc"], "--nu0"),
+    (["--set", "nosuch=1"], "--set"),
+    (["--set", "margin_d=0.5"], "margin_d"),
 ])
 def test_bad_input(tmp_path, args, word):
     out = tmp_path / "out"
