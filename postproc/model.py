@@ -29,7 +29,7 @@ __all__ = [
     "eps_dot_zz_creep", "nu_creep", "nu_creep_linear", "eps_zz_creep",
     "eps_zz_creep_linear", "tan_psi_peak", "t_trig_over_tc", "t_trig_model",
     "t_trig_scaling", "nu_trig_over_nu0", "mu_star_theta", "R_theta",
-    "R_theta_linear",
+    "R_theta_linear", "creep_time_weakening",
 ]
 
 
@@ -166,3 +166,34 @@ def R_theta_linear(theta_deg, mu_star_r, s, theta_r_deg, a, b, nu0, nu_star):
     Tr = np.tan(np.deg2rad(theta_r_deg))
     M = mu_star_r + a * b * (np.asarray(nu0, float) - nu_star)
     return Tr / M + (M - s * Tr) / M ** 2 * (T - Tr)
+
+
+def creep_time_weakening(nu0, nu_end, theta_deg, mu_star, ab, nu_star, H_s, d, eta, rho_s, rho_f,
+                         g=9.81, c=150.0):
+    """Time (s) for a dense bed to dilate from nu_0 to nu_end (nu* <= nu_end < nu_0) when its
+    strength weakens as it dilates: the creep law of the module docstring, d nu/dt =
+    -A(R) (1 - nu)^3, with R taken at the current packing, R(nu) = tan(theta) / (mu* + ab (nu -
+    nu*)) (Eq. 28 with nu for nu_0: the peak friction of the packing the bed has reached), so the
+    suction, and with it the drainage-limited creep, grows as the bed approaches nu*, where its
+    dilatancy (Eq. 13) and the creep phase end. With ab = 0 (R constant) it is Eq. 31 inverted.
+    ab = a b (dimensionless, per unit of nu). Raises ValueError where R(nu) <= 1 on the way
+    (that packing holds the slope without suction: no drainage-limited creep through it)."""
+    if not nu_star <= nu_end < nu0 < 1:
+        raise ValueError(f"need nu* <= nu_end < nu_0 < 1, got nu* {nu_star}, nu_end {nu_end}, nu_0 {nu0}")
+    tan_t = np.tan(np.deg2rad(theta_deg))
+
+    def R(nu):
+        return tan_t / (mu_star + ab * (nu - nu_star))
+
+    for nu in np.linspace(nu_end, nu0, 65):
+        if R(nu) <= 1.0:
+            raise ValueError(f"R(nu = {nu:.4f}) = {R(nu):.4f} <= 1: the packing holds theta = {theta_deg} deg "
+                             f"without suction")
+
+    def dt_dnu(nu):
+        return 1.0 / (creep_rate_constant(R(nu), H_s, d, eta, theta_deg, rho_s, rho_f, g, c) * (1 - nu) ** 3)
+
+    # smooth integrand on a short interval: 64-point Gauss-Legendre is exact to round-off
+    x, w = np.polynomial.legendre.leggauss(64)
+    h = 0.5 * (nu0 - nu_end)
+    return float(h * np.sum(w * dt_dnu(nu_end + h * (x + 1.0))))

@@ -193,3 +193,23 @@ def test_fit_R_theta():
     r = fits.fit_R_theta(th, R, **args)
     _within(r, "s", 0.5)
     _within(r, "mu_star_r", 0.38)
+
+
+def test_creep_time_weakening_reduces_to_eq31_and_is_faster():
+    # ab = 0: R constant, so the time to reach nu_1 is Eq. 31 inverted,
+    # t = (1 - nu_0) t_c / (2 nu_0) (1 - ((1 - nu_0) / (1 - nu_1))^2)
+    kw = dict(H_s=25 * 6.9e-4, d=6.9e-4, eta=0.025, rho_s=2600.0, rho_f=1000.0)
+    nu0, nu1, th, mu = 0.629, 0.60, 26.0, np.tan(np.deg2rad(24.5))
+    R = np.tan(np.deg2rad(th)) / mu
+    tc = model.t_c(nu0, R, theta_deg=th, **kw)
+    exact = (1 - nu0) * tc / (2 * nu0) * (1 - ((1 - nu0) / (1 - nu1)) ** 2)
+    t = model.creep_time_weakening(nu0, nu1, th, mu, 0.0, 0.57, **kw)
+    assert t == pytest.approx(exact, rel=1e-8)
+    assert model.nu_creep(t, nu0, tc) == pytest.approx(nu1, abs=1e-9)
+    # a strength falling towards nu* means more suction, faster creep: shorter than R fixed at nu_0
+    ab = (mu - np.tan(np.deg2rad(16.0))) / (nu0 - 0.57)
+    t_w = model.creep_time_weakening(nu0, nu1, th, mu - ab * (nu0 - 0.57), ab, 0.57, **kw)
+    assert 0.2 * exact < t_w < exact
+    # a packing that holds the slope dry is refused (no drainage-limited creep)
+    with pytest.raises(ValueError, match="R"):
+        model.creep_time_weakening(nu0, nu1, 20.0, mu, 0.0, 0.57, **kw)
