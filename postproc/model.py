@@ -185,7 +185,7 @@ def creep_time_weakening(nu0, nu_end, theta_deg, mu_star, ab, nu_star, H_s, d, e
     def R(nu):
         return tan_t / (mu_star + ab * (nu - nu_star))
 
-    for nu in np.linspace(nu_end, nu0, 65):
+    for nu in (nu_end, nu0):  # R is monotone in nu (its denominator is linear): the ends bound it
         if R(nu) <= 1.0:
             raise ValueError(f"R(nu = {nu:.4f}) = {R(nu):.4f} <= 1: the packing holds theta = {theta_deg} deg "
                              f"without suction")

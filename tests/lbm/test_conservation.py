@@ -42,9 +42,10 @@ def test_momentum_equals_force_times_time():
     assert abs(M - RHO * n ** 3 * DX ** 3) < 1e-12 * M  # and mass is unchanged
 
 
-def _moving_sphere_mass_drift(move, steps=400, interpolated=False):
-    """Relative change of the fluid mass in a closed box (no-slip on every face) with one sphere
-    (a = 4.6 dx, half-way or BFL bounce-back) given u = 0.02 dx/dt along x, displaced or not."""
+def _closed_box_with_sphere(interpolated):
+    """A closed box (no-slip on every face) with one sphere (a = 4.6 dx, half-way or BFL
+    bounce-back) given u = 0.02 dx/dt along x, after the first step (whose flagging removes the
+    sphere's volume from the fluid): (fluid, position, radius, velocity)."""
     W = lbmcore.Face.no_slip()
     f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}, interpolated_bb=interpolated))
     pos = np.array([[10.3, 15.1, 15.2]]) * DX
@@ -52,6 +53,13 @@ def _moving_sphere_mass_drift(move, steps=400, interpolated=False):
     vel = np.array([[0.02, 0.0, 0.0]]) * DX / DT
     f.set_spheres(pos, r, vel=vel)
     f.step(1)
+    return f, pos, r, vel
+
+
+def _moving_sphere_mass_drift(move, steps=400, interpolated=False):
+    """Relative change of the conserved fluid mass of _closed_box_with_sphere over `steps` steps,
+    the sphere displaced or not."""
+    f, pos, r, vel = _closed_box_with_sphere(interpolated)
     m0 = f.total_mass() - f.bfl_pending_mass()
     for _ in range(steps):
         if move:
@@ -78,8 +86,8 @@ def test_mass_with_bfl_sphere():
     # BFL's interpolated populations are not mass neutral by themselves: before the per-sphere
     # balance (bfl_mass_balance.hpp) this box lost 1.7e-5 of its mass in 400 steps, growing
     # linearly, moving sphere or not. The balance takes out next step what a step put in, so the
-    # mass less the one step's excess still pending is conserved to round-off (measured 2e-14 /
-    # 3e-14 with / without displacement); the round-off bound as for half-way above.
+    # mass less the one step's excess still pending is conserved to round-off (measured 3.0e-14 /
+    # 2.8e-14 with / without displacement); the round-off bound as for half-way above.
     for move in (False, True):
         assert abs(_moving_sphere_mass_drift(move, interpolated=True)) < 1e-9 * ROUNDOFF, move
 
@@ -89,12 +97,7 @@ def test_bfl_pending_mass_stays_one_step():
     # one step, which does not grow: measured 1.1e-6 of the box in the first two steps (the
     # impulsive start of the wall velocity), then 2e-8 .. 1.8e-7, 6.6e-8 at step 400; the mass
     # itself changes by the same (without the balance: -1.7e-5 at step 400, growing linearly)
-    W = lbmcore.Face.no_slip()
-    f = lbmcore.Fluid(params((30, 30, 30), 0.8, faces={i: W for i in range(6)}, interpolated_bb=True))
-    pos, r = np.array([[10.3, 15.1, 15.2]]) * DX, np.array([4.6 * DX])
-    vel = np.array([[0.02, 0.0, 0.0]]) * DX / DT
-    f.set_spheres(pos, r, vel=vel)
-    f.step(1)  # the first flagging removes the sphere's volume from the fluid
+    f, pos, r, vel = _closed_box_with_sphere(True)
     m0 = f.total_mass()
     pend = []
     for n in range(400):
