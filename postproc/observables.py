@@ -189,7 +189,8 @@ def running_median(x, window: int) -> np.ndarray:
 
 
 def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
-                 persist: int = 5, min_peak: float = 5e-3) -> dict[str, float]:
+                 persist: int = 5, min_peak: float = 5e-3, shear_rate=None,
+                 flow_ratio: float = 0.5) -> dict[str, float]:
     """Trigger time of a dense bed: first return of tan psi to zero after the creep
     phase has begun (SPEC 6). Instantaneous series, with this noise filter:
 
@@ -206,11 +207,21 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
        value then stays below ``onset`` for ``persist`` samples (a crossing followed
        by a return into the creep regime is noise, not the trigger).
 
-    Returns {'t_trig', 't_onset', 'tan_psi_max'} (s, s, -); NaNs when not found.
+    4. (with ``shear_rate``, eps_dot_zx at the same samples) whether the bed fails there or
+       arrests: psi also returns to zero when a dilatant slip stops (its rates fall to zero
+       and their ratio to noise). 'flows_after' = 1.0 when the median shear rate over
+       ``window`` samples starting half a window after t_trig (t_trig, from a running
+       median of that width, may lead the true return by up to half of it) is at least
+       ``flow_ratio`` times the median over the ``window`` samples before t_trig (a failure
+       keeps or gains its shear rate; an arrest loses orders of magnitude), 0.0 when it is
+       not, NaN without a trigger or shear rate (or too few samples after t_trig).
+
+    Returns {'t_trig', 't_onset', 'tan_psi_max', 'flows_after'} (s, s, -, -); NaNs when not
+    found.
     """
     t = np.asarray(t, float)
     f = running_median(tan_psi, window)
-    nan = {"t_trig": np.nan, "t_onset": np.nan, "tan_psi_max": np.nan}
+    nan = {"t_trig": np.nan, "t_onset": np.nan, "tan_psi_max": np.nan, "flows_after": np.nan}
     if not np.any(np.isfinite(f)):
         return nan
     fmax = float(np.nanmax(f))
@@ -226,8 +237,23 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
             after = f[i + 1: i + 1 + persist]
             if np.all(np.nan_to_num(after, nan=-np.inf) < thr):
                 tc = t[i] + (t[i + 1] - t[i]) * f[i] / (f[i] - f[i + 1])
-                return {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax}
+                return {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
+                        "flows_after": _flows_after(shear_rate, i, window, flow_ratio)}
     return nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
+
+
+def _flows_after(shear_rate, i: int, window: int, flow_ratio: float) -> float:
+    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i = last sample before t_trig."""
+    if shear_rate is None:
+        return np.nan
+    g = np.asarray(shear_rate, float)
+    # the "after" window starts half a window past t_trig: t_trig comes from a running median
+    # of that width and can lead the true return of psi by up to half of it
+    a0 = i + 1 + window // 2
+    before, after = g[max(0, i + 1 - window): i + 1], g[a0: a0 + window]
+    if len(after) < window or not np.any(np.isfinite(before)) or not np.any(np.isfinite(after)):
+        return np.nan
+    return float(np.nanmedian(after) >= flow_ratio * np.nanmedian(before))
 
 
 def values_at(t, series: dict[str, Any], t_star: float) -> dict[str, float]:

@@ -52,7 +52,7 @@ def analyse(run: Run) -> tuple[pd.DataFrame, dict]:
     cache = run.extra.setdefault("_analysis", {})
     if "ts" not in cache:
         ts = ob.time_series(run.grains, run.meta, run.fluid)
-        trig = ob.trigger_time(ts["t"], ts["tan_psi"])
+        trig = ob.trigger_time(ts["t"], ts["tan_psi"], shear_rate=ts["eps_dot_zx"])
         trig |= {k + "_trig": v for k, v in ob.values_at(
             ts["t"], {"nu": ts["nu"], "eps_zx": ts["eps_zx"]}, trig["t_trig"]).items()}
         cache["ts"], cache["trig"] = ts, trig

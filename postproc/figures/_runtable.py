@@ -27,7 +27,7 @@ from ..model_constants import fit_constants
 from ._common import analyse, as_run
 
 COLS = ["nu_0", "theta_deg", "dilating", "tan_psi_plus", "t_trig", "nu_trig", "eps_zx_trig",
-        "R_mean", "t_c", "nu_start"]
+        "R_mean", "t_c", "nu_start", "flows_after_trigger"]
 
 
 def run_table(runs) -> pd.DataFrame:
@@ -40,7 +40,7 @@ def run_table(runs) -> pd.DataFrame:
         tc = creep_tc(r) if dil else {"t_c": np.nan, "R_mean": np.nan}
         rows.append((r.nu_0, r.theta_deg, dil, trig["tan_psi_max"], trig["t_trig"],
                      trig.get("nu_trig", np.nan), trig.get("eps_zx_trig", np.nan),
-                     tc["R_mean"], tc["t_c"], float(ts["nu"].iloc[0])))
+                     tc["R_mean"], tc["t_c"], float(ts["nu"].iloc[0]), trig.get("flows_after", np.nan)))
     return pd.DataFrame(rows, columns=COLS).sort_values(["theta_deg", "nu_0"], ignore_index=True)
 
 

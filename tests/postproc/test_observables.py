@@ -82,6 +82,37 @@ def test_trigger_time_with_noise():
     assert np.isnan(ob.trigger_time(t, -0.05 + 0.001 * np.sin(t))["t_trig"])
 
 
+def test_trigger_failure_vs_arrest():
+    """The same tan psi history (dilation, psi back through zero at t0 = 0.1 s, noise as in
+    test_trigger_time_with_noise) with two shear-rate histories: a failure, where the shear
+    rate grows after t0 (as the synthetic creep_history), and an arrest, where the slip stops
+    (shear rate decaying with a 5 ms time constant after t0, as the dense quick bed's first
+    slip). The first must be reported as flowing on, the second as arrested; with no shear
+    rate the check is not made (NaN). The decision compares the median over the 9 samples
+    before t_trig with the median over 9 samples from 4 after it, against flow_ratio 0.5: the
+    failure's ratio is >= 1, the arrest's at most exp(-(4 + 4 - 3) ms / 5 ms) = 0.37 even when
+    the noisy t_trig leads t0 by 3 ms (the filter's spread here: -3.0 .. +2.0 ms over these
+    seeds), so 10 % noise flips neither."""
+    t0, A = 0.1, 0.1
+    t = np.arange(0, 0.4, 1e-3)
+    t1 = 1.25 * t0
+    psi = np.where(t < t1, A * np.sin(np.pi * t / t0), A * np.sin(np.pi * t1 / t0) * np.exp(-(t - t1) / 0.05))
+    g0 = 0.5  # 1/s during the slip
+    fail = np.where(t < t0, g0, g0 + 40.0 * (t - t0))
+    arrest = np.where(t < t0, g0, g0 * np.exp(-(t - t0) / 0.005))
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        noisy = psi + 0.1 * A * rng.normal(size=len(t))
+        n = 1.0 + 0.1 * rng.normal(size=len(t))
+        rf = ob.trigger_time(t, noisy, shear_rate=fail * n)
+        ra = ob.trigger_time(t, noisy, shear_rate=arrest * n)
+        assert abs(rf["t_trig"] - t0) < 0.02 and rf["flows_after"] == 1.0
+        assert ra["t_trig"] == rf["t_trig"] and ra["flows_after"] == 0.0
+    assert np.isnan(ob.trigger_time(t, psi)["flows_after"])
+    # no trigger (loose bed): no decision either
+    assert np.isnan(ob.trigger_time(t, -0.05 + 0.001 * np.sin(t), shear_rate=fail)["flows_after"])
+
+
 def test_values_at():
     v = ob.values_at([0, 1, 2], {"nu": [0.6, 0.59, 0.58]}, 1.5)
     assert v["nu"] == pytest.approx(0.585)

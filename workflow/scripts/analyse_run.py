@@ -28,6 +28,8 @@ out = {
     "n_samples": len(ts), "t_end": float(last["t"]),
     "dilating": bool(np.isfinite(trig["t_trig"])),
     "t_trig": trig["t_trig"], "t_onset": trig["t_onset"], "tan_psi_max": trig["tan_psi_max"],
+    # 1 = the bed flows on after t_trig (a failure), 0 = it stops (the dilatant slip arrested)
+    "flows_after_trigger": trig.get("flows_after"),
     "nu_trig": trig.get("nu_trig"), "eps_zx_trig": trig.get("eps_zx_trig"),
     "R_mean": tc["R_mean"], "t_c": tc["t_c"],
     "vx_cm_end": float(last["vx_cm"]), "nu_end": float(last["nu"]), "eps_zx_end": float(last["eps_zx"]),

@@ -34,6 +34,13 @@ def fmt(x, nd=4):
     return f"{x:.{nd}g}"
 
 
+def after_trigger(r):
+    v = r.get("flows_after_trigger")
+    if v is None or not wfutil.is_finite(v):
+        return "–"
+    return "flows" if float(v) >= 0.5 else "arrests"
+
+
 def pm(c):
     if c.get("value") is None:
         return f"n/a ({c.get('note', '')})" if c.get("note") else "n/a"
@@ -69,20 +76,23 @@ L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of
 
 L += ["## Runs", "",
       "| backend | nu_0 | theta (deg) | status | t_end (s) | dilating | max abs p_f(0) (Pa) | tan psi+ "
-      "| t_trig (s) | nu_trig | eps_zx^trig | <R> | t_c (s) | v_x^cm end (m/s) | nu end | kappa "
-      "| max Mach | wall (s) |",
-      "| --- " * 18 + "|"]
+      "| t_trig (s) | after t_trig | nu_trig | eps_zx^trig | <R> | t_c (s) | v_x^cm end (m/s) | nu end "
+      "| kappa | max Mach | wall (s) |",
+      "| --- " * 19 + "|"]
 for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
     wall = r.get("run_wall_time_s", r.get("run_wall_time"))
     L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {r.get('run_status', '?')} "
              f"| {fmt(r['t_end'])} | {'yes' if r['dilating'] else 'no'} | {fmt(r.get('p_f0_absmax'), 3)} "
              f"| {fmt(r['tan_psi_max'], 3)} "
-             f"| {fmt(r['t_trig'], 3)} | {fmt(r['nu_trig'])} | {fmt(r['eps_zx_trig'], 3)} "
+             f"| {fmt(r['t_trig'], 3)} | {after_trigger(r)} | {fmt(r['nu_trig'])} | {fmt(r['eps_zx_trig'], 3)} "
              f"| {fmt(r['R_mean'], 3)} | {fmt(r['t_c'], 3)} | {fmt(r['vx_cm_end'], 3)} "
              f"| {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} | {fmt(r.get('max_mach'), 3)} "
              f"| {fmt(wall, 3)} |")
 L += ["", "max abs p_f(0): largest excess pore pressure magnitude at the base over the run; "
-      "tan psi+: peak of the median-filtered dilatancy; max Mach: the fluid solver's maximum "
+      "tan psi+: peak of the median-filtered dilatancy; after t_trig: 'flows' when the shear rate "
+      "after the return of psi to zero keeps at least half its value before it (a failure), "
+      "'arrests' when it does not (the dilatant slip stopped: t_trig then marks its end, not a "
+      "failure; postproc.observables.trigger_time); max Mach: the fluid solver's maximum "
       "over the run (run.json); – = not available.", ""]
 
 n_ok = sum(f["status"] == "ok" for f in figs)
