@@ -212,9 +212,11 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
        and their ratio to noise). 'flows_after' = 1.0 when the median shear rate over
        ``window`` samples starting half a window after t_trig (t_trig, from a running
        median of that width, may lead the true return by up to half of it) is at least
-       ``flow_ratio`` times the median over the ``window`` samples before t_trig (a failure
-       keeps or gains its shear rate; an arrest loses orders of magnitude), 0.0 when it is
-       not, NaN without a trigger or shear rate (or too few samples after t_trig).
+       ``flow_ratio`` times the median over the creep phase (onset to t_trig): a failure
+       keeps or gains the shear rate it crept at; an arrest loses orders of magnitude (and
+       a crossing found in the noise of psi after an arrest is judged against the slip
+       before it). 0.0 when it is not, NaN without a trigger or shear rate (or too few
+       samples after t_trig).
 
     Returns {'t_trig', 't_onset', 'tan_psi_max', 'flows_after'} (s, s, -, -); NaNs when not
     found.
@@ -238,19 +240,20 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
             if np.all(np.nan_to_num(after, nan=-np.inf) < thr):
                 tc = t[i] + (t[i + 1] - t[i]) * f[i] / (f[i] - f[i + 1])
                 return {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
-                        "flows_after": _flows_after(shear_rate, i, window, flow_ratio)}
+                        "flows_after": _flows_after(shear_rate, i0, i, window, flow_ratio)}
     return nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
 
 
-def _flows_after(shear_rate, i: int, window: int, flow_ratio: float) -> float:
-    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i = last sample before t_trig."""
+def _flows_after(shear_rate, i0: int, i: int, window: int, flow_ratio: float) -> float:
+    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i0 = creep onset, i = last sample
+    before t_trig."""
     if shear_rate is None:
         return np.nan
     g = np.asarray(shear_rate, float)
     # the "after" window starts half a window past t_trig: t_trig comes from a running median
     # of that width and can lead the true return of psi by up to half of it
     a0 = i + 1 + window // 2
-    before, after = g[max(0, i + 1 - window): i + 1], g[a0: a0 + window]
+    before, after = g[i0: i + 1], g[a0: a0 + window]
     if len(after) < window or not np.any(np.isfinite(before)) or not np.any(np.isfinite(after)):
         return np.nan
     return float(np.nanmedian(after) >= flow_ratio * np.nanmedian(before))

@@ -88,8 +88,8 @@ def test_trigger_failure_vs_arrest():
     rate grows after t0 (as the synthetic creep_history), and an arrest, where the slip stops
     (shear rate decaying with a 5 ms time constant after t0, as the dense quick bed's first
     slip). The first must be reported as flowing on, the second as arrested; with no shear
-    rate the check is not made (NaN). The decision compares the median over the 9 samples
-    before t_trig with the median over 9 samples from 4 after it, against flow_ratio 0.5: the
+    rate the check is not made (NaN). The decision compares the median over the creep phase
+    (onset to t_trig: g0) with the median over 9 samples from 4 after it, against flow_ratio 0.5: the
     failure's ratio is >= 1, the arrest's at most exp(-(4 + 4 - 3) ms / 5 ms) = 0.37 even when
     the noisy t_trig leads t0 by 3 ms (the filter's spread here: -3.0 .. +2.0 ms over these
     seeds), so 10 % noise flips neither."""
@@ -109,6 +109,18 @@ def test_trigger_failure_vs_arrest():
         assert abs(rf["t_trig"] - t0) < 0.02 and rf["flows_after"] == 1.0
         assert ra["t_trig"] == rf["t_trig"] and ra["flows_after"] == 0.0
     assert np.isnan(ob.trigger_time(t, psi)["flows_after"])
+    # a slip that stops dead at 60 ms (the thick dense bed at 35 deg): afterwards the rates are
+    # ~1e-3 of the slip's and tan psi, their ratio, is noise (0.5 A) around a mean that decays
+    # over 20 ms, so psi crosses zero 10-40 ms after the stop, when the 9 samples before the
+    # crossing are all from after the stop: the bed must still be judged arrested (against
+    # the creep phase, not against those samples)
+    for seed in range(10):
+        rng = np.random.default_rng(100 + seed)
+        stop = t >= 0.06
+        psi2 = np.where(stop, A * (np.exp(-(t - 0.06) / 0.02) - 0.3) + 0.5 * A * rng.normal(size=len(t)), A)
+        g2 = np.where(stop, 1e-3 * g0 * (1 + 0.3 * rng.normal(size=len(t))), g0)
+        r2 = ob.trigger_time(t, psi2, shear_rate=g2)
+        assert r2["t_trig"] > 0.06 + 0.009 and r2["flows_after"] == 0.0, r2
     # no trigger (loose bed): no decision either
     assert np.isnan(ob.trigger_time(t, -0.05 + 0.001 * np.sin(t), shear_rate=fail)["flows_after"])
 

@@ -90,7 +90,7 @@ for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
              f"| {fmt(wall, 3)} |")
 L += ["", "max abs p_f(0): largest excess pore pressure magnitude at the base over the run; "
       "tan psi+: peak of the median-filtered dilatancy; after t_trig: 'flows' when the shear rate "
-      "after the return of psi to zero keeps at least half its value before it (a failure), "
+      "after the return of psi to zero keeps at least half its median over the creep phase (a failure), "
       "'arrests' when it does not (the dilatant slip stopped: t_trig then marks its end, not a "
       "failure; postproc.observables.trigger_time); max Mach: the fluid solver's maximum "
       "over the run (run.json); – = not available.", ""]
