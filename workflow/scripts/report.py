@@ -38,7 +38,7 @@ def after_trigger(r):
     v = r.get("flows_after_trigger")
     if v is None or not wfutil.is_finite(v):
         return "–"
-    return "flows" if float(v) >= 0.5 else "arrests"
+    return "flows" if float(v) else "arrests"  # trigger_time's flows_after: 1.0 or 0.0
 
 
 def pm(c):
