@@ -151,3 +151,13 @@ def test_other_parameter_errors():
         f.set_spheres(np.array([[0.004, 0.004, 0.004]]), np.array([0.0]))
     with pytest.raises(ValueError, match="pos must have shape"):
         f.set_spheres(np.zeros((2, 2)), np.array([0.001, 0.001]))
+
+
+def test_lattice_too_large_refused(in_tmp):
+    # the sphere links hold node indices as 32-bit integers: (nx+2)(ny+2)(nz+2) <= 2^31 - 1,
+    # refused before anything is allocated (2048^2 x 600 nodes would need ~380 GB)
+    p = params((2046, 2046, 598), 1.0)
+    with pytest.raises(ValueError, match=r"nx, ny, nz = 2046, 2046, 598: \(nx\+2\)\(ny\+2\)\(nz\+2\) = 2.5165824e\+09 "
+                                         r"nodes must be <= 2\^31 - 1"):
+        lbmcore.Fluid(p)
+    assert os.listdir(in_tmp) == []

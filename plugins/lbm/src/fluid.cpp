@@ -88,6 +88,13 @@ void Fluid::validate_and_setup() {
     if (*ns[a] < 1)
       throw ParameterError(std::string(nn[a]) + " = " + std::to_string(*ns[a]) + " must be >= 1 (or give " + Ln[a] + ")");
   }
+  {  // the sphere links hold node indices as 32-bit integers (sphere_boundary.cpp)
+    const double padded = double(p_.nx + 2) * double(p_.ny + 2) * double(p_.nz + 2);
+    if (padded > 2147483647.0)
+      throw ParameterError("nx, ny, nz = " + std::to_string(p_.nx) + ", " + std::to_string(p_.ny) + ", " +
+                           std::to_string(p_.nz) + ": (nx+2)(ny+2)(nz+2) = " + fmt(padded) +
+                           " nodes must be <= 2^31 - 1");
+  }
   tau_ = units_.tau_from_eta(p_.eta);
   if (!(std::isfinite(tau_) && tau_ > 0.5 + 1e-6))
     throw ParameterError("tau = " + fmt(tau_) + " must be > 0.500001 (tau = 3 eta dt/(rho dx^2) + 1/2 with eta=" +

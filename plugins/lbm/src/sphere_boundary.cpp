@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "lbm/bounce_back_sphere.hpp"
 #include "lbm/d3q19.hpp"
@@ -14,17 +15,43 @@
 namespace lbm {
 
 namespace {
-// All links of the fluid nodes of row (j, k); acc: Fx Fy Fz Tx Ty Tz per sphere (this thread).
-// Stages per block of nodes: (1) the links are listed (node, q); then per batch of 64 links
-// (2a) the owners, sphere data and populations are gathered into contiguous arrays, (2b) every
-// link is evaluated in a loop without branches (SIMD, one lane per link), (3) the bounced
-// populations are stored and the momentum exchanged is summed per sphere, in link order
-// (deterministic). With BFL each link's incoming population is lowered by its sphere's mass
+// Per-thread scratch of the layer pass: the fluid nodes of the layer that have links (padded
+// index, mask, i, j), then the links of one direction q.
+struct LayerScratch {
+  std::vector<long> node;         // padded index
+  std::vector<std::int32_t> link;  // index into node: the links of one direction
+  std::vector<std::uint32_t> mask;
+  std::vector<double> xi, xj;  // node coordinates i + 1/2, j + 1/2
+  void reserve(std::size_t n) {
+    if (node.size() >= n) return;
+    node.resize(n);
+    link.resize(n);
+    mask.resize(n);
+    xi.resize(n);
+    xj.resize(n);
+  }
+};
+LayerScratch& layer_scratch() {
+  static thread_local LayerScratch s;
+  return s;
+}
+
+// All links of the fluid nodes of z layer k; acc: Fx Fy Fz Tx Ty Tz (BFL: excess, count) per
+// sphere (this thread). The links are taken direction by direction: (1) the nodes of the layer
+// that have links are listed once; then per direction q (2) the nodes with bit q are listed in
+// node order and, per batch of 64 links, (2a) the owners of their solid neighbours are looked
+// up, (2b) every link is evaluated in a loop without branches (SIMD, one lane per link, the
+// sphere data and populations gathered in the loop; c_q and the weights are loop invariants),
+// (3) the bounced populations are stored and the momentum exchanged is summed per sphere, in
+// link order (deterministic). Per direction the populations read and written lie in a few
+// arrays at fixed offsets from the node, so a batch walks a handful of streams through memory
+// instead of all 19 arrays at once (2.2x faster than the node-by-node order on a Skylake-SP,
+// NOTES-perf.md). With BFL each link's incoming population is lowered by its sphere's mass
 // shift (bfl_mass_balance.hpp) and the excess over half-way and the link count are summed per
-// sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the
-// value read at a solid x - c_q is discarded), so the split changes no result.
-template <int kBlock, bool interp>
-LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, double* __restrict__ acc) {
+// sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the value read at
+// a solid x - c_q is discarded), so the order of the links changes no population.
+template <bool interp>
+LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __restrict__ acc) {
   constexpr int kA = SphereLinkRows::kAcc;
   using namespace d3q19;
   const Geometry& g = *c.g;
@@ -33,110 +60,98 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
   const std::int32_t* __restrict__ own = c.own;
   const SphereLinkRows::Tab& T = c.tab;
   const SphereLinkRows::SoA& S = c.soa;
-  const long base = long(g.idx(0, j, k));
-  const double pz = k + 0.5, py = j + 0.5;
-  const std::uint32_t* mk = c.mk + base;
-  constexpr int kMax = kBlock * 18;
-  std::int32_t li[kMax];
-  std::uint8_t lq[kMax];
+  LayerScratch& W = layer_scratch();
+  W.reserve(std::size_t(g.nx) * g.ny);
+  // (1) the nodes of the layer with links
+  int nn = 0;
+  for (int j = 0; j < g.ny; ++j) {
+    const long base = long(g.idx(0, j, k));
+    const std::uint32_t* mk = c.mk + base;
+    for (int i = 0; i < g.nx; ++i) {
+      const std::uint32_t m = mk[i];
+      W.node[nn] = base + i;
+      W.mask[nn] = m;
+      W.xi[nn] = i + 0.5;
+      W.xj[nn] = j + 0.5;
+      nn += m != 0u;
+    }
+  }
+  if (nn == 0) return;
+  const double pz = k + 0.5;
   const double inf = __builtin_inf();
   const double hw0 = c.per[0] ? c.hL[0] : inf, hw1 = c.per[1] ? c.hL[1] : inf, hw2 = c.per[2] ? c.hL[2] : inf;
   const double L0 = c.Ln[0], L1 = c.Ln[1], L2 = c.Ln[2];
   constexpr int kB = 64;  // links per batch of the SIMD stage
-  // inputs of the SIMD stage (contiguous per batch) and its outputs
-  alignas(64) double D0[kB], D1[kB], D2[kB], R2[kB], C0[kB], C1[kB], C2[kB], CC[kB], ICC[kB], W6[kB], W2[kB];
-  alignas(64) double VX[kB], VY[kB], VZ[kB], WX[kB], WY[kB], WZ[kB], FQ[kB], FQB[kB], FXM[kB], LOW[kB];
-  alignas(64) double SH[kB], OD[kB];
+  // outputs of the SIMD stage
+  alignas(64) double OD[kB];
   alignas(64) double OF[kB], OX[kB], OY[kB], OZ[kB], TX[kB], TY[kB], TZ[kB];
-  std::int32_t ls[kB];
-  long lw[kB];
-  for (int i0 = 0; i0 < g.nx; i0 += kBlock) {
-    const int i1 = std::min(g.nx, i0 + kBlock);
+  std::int32_t ls[kB], tt[kB], xs[kB];  // owner, node (index into W), padded index (< 2^31: Fluid checks)
+  for (int q = 1; q < Q; ++q) {
+    // (2) the links of direction q, in node order
     int nl = 0;
-    for (int i = i0; i < i1; ++i) {  // (1) branch-free listing
-      const std::uint32_t m = mk[i];
-      if (!m) continue;
-      for (int q = 1; q < Q; ++q) {
-        li[nl] = i;
-        lq[nl] = std::uint8_t(q);
-        nl += int((m >> q) & 1u);
-      }
+    for (int t = 0; t < nn; ++t) {
+      W.link[nl] = t;
+      nl += int((W.mask[t] >> q) & 1u);
     }
+    const long oq = T.off[q], pq = T.post[q], pqb = T.postb[q], wq = T.pullb[q];
+    const double c0 = T.cx[q], c1 = T.cy[q], c2 = T.cz[q], ccq = T.cc[q], iccq = T.icc[q];
+    const double w6 = T.w6[q], w2 = T.w2[q];
     for (int l0 = 0; l0 < nl; l0 += kB) {
       const int nb = std::min(kB, nl - l0);
-      // (2a) gathers: owner, sphere data, populations, per-direction constants
+      const std::int32_t* ts = W.link.data() + l0;
+      // (2a) the nodes and the owners of their solid neighbours
       for (int b = 0; b < nb; ++b) {
-        const int i = li[l0 + b], q = lq[l0 + b];
-        const long x = base + i;
-        const long oq = T.off[q];
-        const int s = own[x + oq];  // owner of the solid node
-        ls[b] = s;
-        lw[b] = x + T.pullb[q];  // slot pulled by x along qbar
-        D0[b] = (i + 0.5) - S.x[s];
-        D1[b] = py - S.y[s];
-        D2[b] = pz - S.z[s];
-        R2[b] = S.r2[s];
-        VX[b] = S.vx[s];
-        VY[b] = S.vy[s];
-        VZ[b] = S.vz[s];
-        WX[b] = S.wx[s];
-        WY[b] = S.wy[s];
-        WZ[b] = S.wz[s];
-        C0[b] = T.cx[q];
-        C1[b] = T.cy[q];
-        C2[b] = T.cz[q];
-        CC[b] = T.cc[q];
-        ICC[b] = T.icc[q];
-        W6[b] = T.w6[q];
-        W2[b] = T.w2[q];
-        FQ[b] = pop_get(f, x + T.post[q], q);  // f*_q(x)
-        if constexpr (interp) {
-          FQB[b] = pop_get(f, x + T.postb[q], q);     // f*_qbar(x) (w_qbar = w_q)
-          FXM[b] = pop_get(f, x - oq + T.post[q], q);  // f*_q(x - c_q) (a valid slot; used if fluid)
-          LOW[b] = own[x - oq] == -1 ? 1.0 : 0.0;  // x - c_q is a fluid node
-          SH[b] = S.shift[s];
-        }
+        const int t = ts[b];
+        const long x = W.node[t];
+        xs[b] = std::int32_t(x);
+        tt[b] = t;
+        ls[b] = own[x + oq];
       }
-      // (2b) arithmetic, one SIMD lane per link, no branches
+      // (2b) arithmetic, one SIMD lane per link, no branches (the sphere data are gathered here)
 #pragma omp simd
       for (int b = 0; b < nb; ++b) {
+        const int s = ls[b], t = tt[b];
+        const long x = xs[b];
         // node - centre, minimum image (hw = L/2 along periodic axes, +inf along the others)
-        double d0 = D0[b], d1 = D1[b], d2 = D2[b];
+        double d0 = W.xi[t] - S.x[s], d1 = W.xj[t] - S.y[s], d2 = pz - S.z[s];
         d0 += (d0 < -hw0 ? L0 : 0.0) - (d0 > hw0 ? L0 : 0.0);
         d1 += (d1 < -hw1 ? L1 : 0.0) - (d1 > hw1 ? L1 : 0.0);
         d2 += (d2 < -hw2 ? L2 : 0.0) - (d2 > hw2 ? L2 : 0.0);
-        const double rr = d0 * d0 + d1 * d1 + d2 * d2 - R2[b];
+        const double rr = d0 * d0 + d1 * d1 + d2 * d2 - S.r2[s];
         // link fraction: first crossing of x + t c_q with the sphere surface (|c_q|^2 = 1 or 2)
-        const double c0 = C0[b], c1 = C1[b], c2 = C2[b];
         const double dc = d0 * c0 + d1 * c1 + d2 * c2;
-        double disc = dc * dc - CC[b] * rr;
+        double disc = dc * dc - ccq * rr;
         disc = disc < 0 ? 0 : disc;
-        double qf = (-dc - std::sqrt(disc)) * ICC[b];
+        double qf = (-dc - std::sqrt(disc)) * iccq;
         qf = qf > 1e-6 ? qf : 1e-6;  // also catches NaN
         qf = qf > 1.0 ? 1.0 : qf;
         const double r0 = d0 + qf * c0, r1 = d1 + qf * c1, r2 = d2 + qf * c2;  // boundary point - centre
         // wall velocity (zero for fixed spheres: their v, w are stored as zero)
-        const double u0 = VX[b] + WY[b] * r2 - WZ[b] * r1;
-        const double u1 = VY[b] + WZ[b] * r0 - WX[b] * r2;
-        const double u2 = VZ[b] + WX[b] * r1 - WY[b] * r0;
+        const double wx = S.wx[s], wy = S.wy[s], wz = S.wz[s];
+        const double u0 = S.vx[s] + wy * r2 - wz * r1;
+        const double u1 = S.vy[s] + wz * r0 - wx * r2;
+        const double u2 = S.vz[s] + wx * r1 - wy * r0;
         const double cu = c0 * u0 + c1 * u1 + c2 * u2;
-        const double fq = FQ[b];
-        const double fbb = fq - W6[b] * cu;  // half-way bounce-back (bounce_back_incoming)
+        const double fq = pop_get(f, x + pq, q);  // f*_q(x)
+        const double fbb = fq - w6 * cu;  // half-way bounce-back (bounce_back_incoming)
         double fin = fbb;
         if constexpr (interp) {
           // BFL (interpolated_bounce_back.hpp, same expressions)
           const double i2q = 0.5 / qf;
-          const double hi = i2q * (fq - W6[b] * cu) + (2.0 * qf - 1.0) * i2q * FQB[b];
-          const double lo = 2.0 * qf * fq + (1.0 - 2.0 * qf) * FXM[b] - W6[b] * cu;
-          const double flo = LOW[b] != 0.0 ? lo : fbb;
+          const double fqb = pop_get(f, x + pqb, q);     // f*_qbar(x) (w_qbar = w_q)
+          const double fxm = pop_get(f, x - oq + pq, q);  // f*_q(x - c_q) (a valid slot; used if fluid)
+          const bool low = own[x - oq] == -1;             // x - c_q is a fluid node
+          const double hi = i2q * (fq - w6 * cu) + (2.0 * qf - 1.0) * i2q * fqb;
+          const double lo = 2.0 * qf * fq + (1.0 - 2.0 * qf) * fxm - w6 * cu;
+          const double flo = low ? lo : fbb;
           fin = qf >= 0.5 ? hi : flo;
           OD[b] = fin - fbb;  // BFL's mass excess over half-way on this link
-          fin -= SH[b];       // less the sphere's share of the excess not yet taken out
+          fin -= S.shift[s];  // less the sphere's share of the excess not yet taken out
         }
         // momentum exchange (momentum_exchange.hpp), force on the sphere, less the reference
         // pressure's share 2 w_q rho0 c_q (rho0 = 1): exactly zero summed over a sphere wetted
         // all round, it removes the push of p0 on surface hidden by a contact (see there)
-        const double sm = fq + fin - W2[b], df = fq - fin;
+        const double sm = fq + fin - w2, df = fq - fin;
         const double fx = c0 * sm - u0 * df, fy = c1 * sm - u1 * df, fz = c2 * sm - u2 * df;
         OF[b] = fin;
         OX[b] = fx;
@@ -148,7 +163,7 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
       }
       // (3) stores and sums per sphere, in link order
       for (int b = 0; b < nb; ++b) {
-        pop_set(fw, lw[b], lq[l0 + b], OF[b]);
+        pop_set(fw, xs[b] + wq, opp[q], OF[b]);  // the slot x pulls along qbar
         double* A = acc + kA * ls[b];
         A[0] += OX[b];
         A[1] += OY[b];
@@ -165,17 +180,17 @@ LBM_INLINE void apply_row_impl(const SphereLinkRows::Ctx& c, int j, int k, doubl
   }
 }
 // compiled for each instruction set (as the bulk kernel, kernel_isa.hpp)
-__attribute__((target("arch=x86-64-v4"))) void apply_row_v4(const SphereLinkRows::Ctx& c, int j, int k, double* acc) {
-  if (c.interpolated) apply_row_impl<64, true>(c, j, k, acc);
-  else apply_row_impl<64, false>(c, j, k, acc);
+__attribute__((target("arch=x86-64-v4"))) void apply_layer_v4(const SphereLinkRows::Ctx& c, int k, double* acc) {
+  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
+  else apply_layer_impl<false>(c, k, acc);
 }
-__attribute__((target("arch=x86-64-v3"))) void apply_row_v3(const SphereLinkRows::Ctx& c, int j, int k, double* acc) {
-  if (c.interpolated) apply_row_impl<64, true>(c, j, k, acc);
-  else apply_row_impl<64, false>(c, j, k, acc);
+__attribute__((target("arch=x86-64-v3"))) void apply_layer_v3(const SphereLinkRows::Ctx& c, int k, double* acc) {
+  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
+  else apply_layer_impl<false>(c, k, acc);
 }
-void apply_row_v2(const SphereLinkRows::Ctx& c, int j, int k, double* acc) {
-  if (c.interpolated) apply_row_impl<64, true>(c, j, k, acc);
-  else apply_row_impl<64, false>(c, j, k, acc);
+void apply_layer_v2(const SphereLinkRows::Ctx& c, int k, double* acc) {
+  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
+  else apply_layer_impl<false>(c, k, acc);
 }
 }  // namespace
 
@@ -206,7 +221,7 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
     T.w6[q] = 6.0 * w[q];
     T.w2[q] = 2.0 * w[q];
   }
-  row_fn = pick_isa(&apply_row_v4, &apply_row_v3, &apply_row_v2);
+  layer_fn = pick_isa(&apply_layer_v4, &apply_layer_v3, &apply_layer_v2);
   for (int a = 0; a < 3; ++a) {
     c.per[a] = g.periodic[a];
     c.Ln[a] = g.n(a);
@@ -235,9 +250,9 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   }
 }
 
-void SphereLinkRows::row(int j, int k, int tid) const {
+void SphereLinkRows::layer(int k, int tid) const {
   if (!active) return;
-  row_fn(c, j, k, work + std::size_t(tid) * (kAcc * ns + 8));
+  layer_fn(c, k, work + std::size_t(tid) * (kAcc * ns + 8));
 }
 
 void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl,
@@ -279,8 +294,7 @@ void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<
   R.setup(L, spheres, mask, interpolated, interpolated ? bfl.shift.data() : nullptr, work, nt);
   if (R.active) {
 #pragma omp parallel for schedule(static, 2) num_threads(nt) if (g.interior() >= 32768)
-    for (int k = 0; k < g.nz; ++k)
-      for (int j = 0; j < g.ny; ++j) R.row(j, k, omp_get_thread_num());
+    for (int k = 0; k < g.nz; ++k) R.layer(k, omp_get_thread_num());
   }
   R.finish(F, T, interpolated && R.active ? &bfl : nullptr, nullptr);
   if (interpolated && R.active) bfl.after_links();

@@ -1,6 +1,7 @@
 // Applies all sphere links before the bulk kernel: writes the bounced (or interpolated)
 // populations into the solid slots and accumulates the momentum exchanged per sphere.
-// Links are visited node by node (z layers in static chunks, i fastest), the link fraction
+// Links are visited z layer by z layer (layers in static chunks of two over the threads), in a
+// layer direction by direction and in node order (i fastest) within a direction; the link fraction
 // and the boundary point are computed from the current sphere position; the sums per sphere
 // are per thread and reduced in thread order (deterministic for a given thread count).
 #pragma once
@@ -15,8 +16,8 @@
 
 namespace lbm {
 
-// Row-wise application of the sphere links (rows in parallel: the links of the fluid nodes of
-// row (j,k) write only their own pull slots and read only fluid-node populations, which no
+// Layer-wise application of the sphere links (layers in parallel: the links of the fluid nodes
+// of layer k write only their own pull slots and read only fluid-node populations, which no
 // link writes; both AA layouts): per-thread sums, reduced in thread order.
 struct SphereLinkRows {
   struct Tab {  // per direction q: offsets of the node / slots, c_q, |c_q|^2, weights
@@ -39,7 +40,7 @@ struct SphereLinkRows {
     Tab tab;
     SoA soa;
   } c;
-  void (*row_fn)(const Ctx&, int, int, double*) = nullptr;  // per instruction set (kernel_isa)
+  void (*layer_fn)(const Ctx&, int, double*) = nullptr;  // per instruction set (kernel_isa)
   std::size_t ns = 0;
   int nt = 1;
   bool active = false;
@@ -48,7 +49,7 @@ struct SphereLinkRows {
 
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
              const double* bfl_shift, std::vector<double>& work_, int nthreads);
-  void row(int j, int k, int tid) const;  // all links of row (j, k)
+  void layer(int k, int tid) const;  // all links of z layer k
   void finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl, double* bc_seconds) const;
 };
 
