@@ -1,5 +1,6 @@
 #include "lbm/sphere_boundary.hpp"
 
+#include <immintrin.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -36,21 +37,52 @@ LayerScratch& layer_scratch() {
   return s;
 }
 
+// The indices t (in order) of the masks with bit q set; returns their number.
+int list_direction(const std::uint32_t* __restrict__ mask, int n, int q, std::int32_t* __restrict__ out) {
+  int nl = 0;
+  for (int t = 0; t < n; ++t) {  // branch-free
+    out[nl] = t;
+    nl += int((mask[t] >> q) & 1u);
+  }
+  return nl;
+}
+// The same with AVX-512, 16 masks at a time (compress-store of the selected indices).
+__attribute__((target("arch=x86-64-v4"))) int list_direction_v4(const std::uint32_t* __restrict__ mask, int n, int q,
+                                                                 std::int32_t* __restrict__ out) {
+  const __m512i bit = _mm512_set1_epi32(int(1u << q));
+  const __m512i step = _mm512_set1_epi32(16);
+  __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  int nl = 0, t = 0;
+  for (; t + 16 <= n; t += 16) {
+    const __mmask16 sel = _mm512_test_epi32_mask(_mm512_loadu_si512(mask + t), bit);
+    _mm512_mask_compressstoreu_epi32(out + nl, sel, idx);
+    nl += __builtin_popcount(unsigned(sel));
+    idx = _mm512_add_epi32(idx, step);
+  }
+  if (t < n) {
+    const __mmask16 valid = __mmask16((1u << (n - t)) - 1u);
+    const __mmask16 sel = _mm512_mask_test_epi32_mask(valid, _mm512_maskz_loadu_epi32(valid, mask + t), bit);
+    _mm512_mask_compressstoreu_epi32(out + nl, sel, idx);
+    nl += __builtin_popcount(unsigned(sel));
+  }
+  return nl;
+}
+
 // All links of the fluid nodes of z layer k; acc: Fx Fy Fz Tx Ty Tz (BFL: excess, count) per
 // sphere (this thread). The links are taken direction by direction: (1) the nodes of the layer
 // that have links are listed once; then per direction q (2) the nodes with bit q are listed in
-// node order and, per batch of 64 links, (2a) the owners of their solid neighbours are looked
+// node order (list_direction: AVX-512 compress-store where the CPU has it) and, per batch of 64 links, (2a) the owners of their solid neighbours are looked
 // up, (2b) every link is evaluated in a loop without branches (SIMD, one lane per link, the
 // sphere data and populations gathered in the loop; c_q and the weights are loop invariants),
 // (3) the bounced populations are stored and the momentum exchanged is summed per sphere, in
 // link order (deterministic). Per direction the populations read and written lie in a few
 // arrays at fixed offsets from the node, so a batch walks a handful of streams through memory
-// instead of all 19 arrays at once (2.2x faster than the node-by-node order on a Skylake-SP,
-// NOTES-perf.md). With BFL each link's incoming population is lowered by its sphere's mass
+// instead of all 19 arrays at once (1.4x / 2.3x faster than the node-by-node order on a
+// Skylake-SP with 1 / 2 threads, NOTES-perf.md). With BFL each link's incoming population is lowered by its sphere's mass
 // shift (bfl_mass_balance.hpp) and the excess over half-way and the link count are summed per
 // sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the value read at
 // a solid x - c_q is discarded), so the order of the links changes no population.
-template <bool interp>
+template <bool interp, bool wide>
 LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __restrict__ acc) {
   constexpr int kA = SphereLinkRows::kAcc;
   using namespace d3q19;
@@ -88,11 +120,8 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
   std::int32_t ls[kB], tt[kB], xs[kB];  // owner, node (index into W), padded index (< 2^31: Fluid checks)
   for (int q = 1; q < Q; ++q) {
     // (2) the links of direction q, in node order
-    int nl = 0;
-    for (int t = 0; t < nn; ++t) {
-      W.link[nl] = t;
-      nl += int((W.mask[t] >> q) & 1u);
-    }
+    const int nl = wide ? list_direction_v4(W.mask.data(), nn, q, W.link.data())
+                        : list_direction(W.mask.data(), nn, q, W.link.data());
     const long oq = T.off[q], pq = T.post[q], pqb = T.postb[q], wq = T.pullb[q];
     const double c0 = T.cx[q], c1 = T.cy[q], c2 = T.cz[q], ccq = T.cc[q], iccq = T.icc[q];
     const double w6 = T.w6[q], w2 = T.w2[q];
@@ -181,16 +210,16 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
 }
 // compiled for each instruction set (as the bulk kernel, kernel_isa.hpp)
 __attribute__((target("arch=x86-64-v4"))) void apply_layer_v4(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
-  else apply_layer_impl<false>(c, k, acc);
+  if (c.interpolated) apply_layer_impl<true, true>(c, k, acc);
+  else apply_layer_impl<false, true>(c, k, acc);
 }
 __attribute__((target("arch=x86-64-v3"))) void apply_layer_v3(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
-  else apply_layer_impl<false>(c, k, acc);
+  if (c.interpolated) apply_layer_impl<true, false>(c, k, acc);
+  else apply_layer_impl<false, false>(c, k, acc);
 }
 void apply_layer_v2(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true>(c, k, acc);
-  else apply_layer_impl<false>(c, k, acc);
+  if (c.interpolated) apply_layer_impl<true, false>(c, k, acc);
+  else apply_layer_impl<false, false>(c, k, acc);
 }
 }  // namespace
 
