@@ -14,37 +14,57 @@ struct CollisionTRT {
     c.wm = 1.0 / (magic / (tau - 0.5) + 0.5);
     return c;
   }
-  // f: pre-collision populations (in/out). F: force density (ignored unless Forced).
+  // The collision of one node in pieces: prepare() once from the moments, then rest() and
+  // pair<q>() for q = 1, 3, .., 17 (the pair q, q+1) in any order; collide() is all of them.
+  // The bulk kernel calls the pieces one pair at a time (loaded, relaxed and stored before the
+  // next pair is loaded: few live values), the boundary code collide(). Same arithmetic.
   // T: double or a GCC vector of doubles (several nodes at once, same arithmetic per lane)
+  template <class T>
+  struct Pre {
+    T rho, ux, uy, uz, Fx, Fy, Fz, u2, uF;
+  };
+  template <bool Forced, class T>
+  LBM_INLINE Pre<T> prepare(T rho, T ux, T uy, T uz, T Fx, T Fy, T Fz) const {
+    const T u2 = 1.5 * (ux * ux + uy * uy + uz * uz);
+    const T uF = Forced ? T(ux * Fx + uy * Fy + uz * Fz) : d3q19::splat<T>(0.0);
+    return Pre<T>{rho, ux, uy, uz, Fx, Fy, Fz, u2, uF};
+  }
+  template <bool Forced, class T>
+  LBM_INLINE void rest(T& f0, const Pre<T>& m) const {
+    using namespace d3q19;
+    const double sp = 1.0 - 0.5 * wp;
+    const T eq = w0 * m.rho * (1.0 - m.u2);
+    T d = -wp * (f0 - eq);
+    if (Forced) d += sp * w0 * (-3.0 * m.uF);
+    f0 += d;
+  }
+  template <bool Forced, int q, class T>
+  LBM_INLINE void pair(T& fq, T& fb, const Pre<T>& m) const {
+    using namespace d3q19;
+    const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
+    const T cu = cdot<q>(m.ux, m.uy, m.uz);
+    const T fp = 0.5 * (fq + fb);
+    const T fm = 0.5 * (fq - fb);
+    const T eqp = w[q] * m.rho * (1.0 + 4.5 * cu * cu - m.u2);
+    const T eqm = w[q] * m.rho * 3.0 * cu;
+    T dp = -wp * (fp - eqp);
+    T dm = -wm * (fm - eqm);
+    if (Forced) {
+      const T cF = cdot<q>(m.Fx, m.Fy, m.Fz);
+      dp += sp * w[q] * (9.0 * cu * cF - 3.0 * m.uF);
+      dm += sm * w[q] * 3.0 * cF;
+    }
+    fq += dp + dm;
+    fb += dp - dm;
+  }
+  // f: pre-collision populations (in/out). F: force density (ignored unless Forced).
   template <bool Forced, class T>
   LBM_INLINE void collide(T* f, T rho, T ux, T uy, T uz, T Fx, T Fy, T Fz) const {
-    using namespace d3q19;
-    const T u2 = 1.5 * (ux * ux + uy * uy + uz * uz);
-    const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
-    const T uF = Forced ? T(ux * Fx + uy * Fy + uz * Fz) : splat<T>(0.0);
-    {
-      const T eq = w0 * rho * (1.0 - u2);
-      T d = -wp * (f[0] - eq);
-      if (Forced) d += sp * w0 * (-3.0 * uF);
-      f[0] += d;
-    }
-    static_for<9>([&](auto P) {
+    const Pre<T> m = prepare<Forced>(rho, ux, uy, uz, Fx, Fy, Fz);
+    rest<Forced>(f[0], m);
+    d3q19::static_for<9>([&](auto P) {
       constexpr int q = 2 * decltype(P)::value + 1;
-      constexpr int b = q + 1;
-      const T cu = cdot<q>(ux, uy, uz);
-      const T fp = 0.5 * (f[q] + f[b]);
-      const T fm = 0.5 * (f[q] - f[b]);
-      const T eqp = w[q] * rho * (1.0 + 4.5 * cu * cu - u2);
-      const T eqm = w[q] * rho * 3.0 * cu;
-      T dp = -wp * (fp - eqp);
-      T dm = -wm * (fm - eqm);
-      if (Forced) {
-        const T cF = cdot<q>(Fx, Fy, Fz);
-        dp += sp * w[q] * (9.0 * cu * cF - 3.0 * uF);
-        dm += sm * w[q] * 3.0 * cF;
-      }
-      f[q] += dp + dm;
-      f[b] += dp - dm;
+      pair<Forced, q>(f[q], f[q + 1], m);
     });
   }
 };

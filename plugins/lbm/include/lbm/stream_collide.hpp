@@ -27,8 +27,9 @@ struct KernelStats {
 namespace detail {
 // Explicit SIMD with GCC vector extensions: VL nodes per vector (template parameter; the
 // instruction set is chosen at run time, kernel_isa.hpp: AVX-512 8, AVX2 4, SSE 2); the
-// arithmetic per lane is the scalar code's (same collision template), the tail of a row runs
-// the scalar instantiation.
+// arithmetic per lane is the scalar code's (same collision template, in pieces: the vector
+// path relaxes and stores one pair of populations at a time), the tail of a row runs the
+// narrower vector widths and then the scalar instantiation.
 template <int VL>
 struct Vec {
   typedef double vd __attribute__((vector_size(8 * VL)));
@@ -64,15 +65,17 @@ LBM_INLINE void store(pop_t* p, T v) {
   }
 }
 
-// nodes i .. i + lanes(T) - 1 of a row: s[q][i] is read as f_q, f*_q is written to d[q][i]
+// nodes i .. i + lanes(T) - 1 of a row: p[q][i] is read as f_q, f*_q is written to p[qbar][i]
+// (in both AA layouts the slot a node writes f*_q to is the one it read f_qbar from, so one
+// row pointer per direction serves both: 19 pointers live in the loop instead of 38)
 template <class T, class Coll, class Forcing>
-LBM_INLINE void collide_nodes(const pop_t* const* s, pop_t* const* d, const std::uint8_t* m, int i,
+LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
                               const Coll& col, const Forcing& frc, double abort_u2, T& mx, long& nb) {
   using namespace d3q19;
   T f[Q];
   static_for<Q>([&](auto Qc) {
     constexpr int q = decltype(Qc)::value;
-    f[q] = load<T>(s[q] + i);
+    f[q] = load<T>(p[q] + i);
     if constexpr (kShifted) f[q] = f[q] + w[q];
   });
   const T rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] + f[12] +
@@ -89,12 +92,12 @@ LBM_INLINE void collide_nodes(const pop_t* const* s, pop_t* const* d, const std:
   }
   const T ir = 1.0 / rho;
   const T ux = jx * ir, uy = jy * ir, uz = jz * ir;
-  col.template collide<Forcing::enabled>(f, rho, ux, uy, uz, Fx, Fy, Fz);
   if constexpr (std::is_same_v<T, double>) {
+    col.template collide<Forcing::enabled>(f, rho, ux, uy, uz, Fx, Fy, Fz);
     const bool fl = m[i] != 0;
     static_for<Q>([&](auto Qc) {
       constexpr int q = decltype(Qc)::value;
-      d[q][i] = pop_t(kShifted ? (fl ? f[q] - w[q] : 0.0) : (fl ? f[q] : w[q]));
+      p[opp[q]][i] = pop_t(kShifted ? (fl ? f[q] - w[q] : 0.0) : (fl ? f[q] : w[q]));
     });
     const double u2 = fl ? (ux * ux + uy * uy + uz * uz) : 0.0;
     mx = u2 > mx ? u2 : mx;
@@ -105,10 +108,33 @@ LBM_INLINE void collide_nodes(const pop_t* const* s, pop_t* const* d, const std:
     vl mi;
     for (int l = 0; l < VL; ++l) mi[l] = m[i + l];
     const vl fl = mi != 0;  // -1 = fluid lane
-    static_for<Q>([&](auto Qc) {
+    // the collision pair by pair: each pair is loaded again (from L1: the moments just read
+    // it), relaxed and stored before the next, so that only the moments stay live (the 19
+    // populations kept in registers across the whole collision spill on x86-64)
+    const auto pre = col.template prepare<Forcing::enabled>(rho, ux, uy, uz, Fx, Fy, Fz);
+    const auto put = [&](auto Qc, T v) {
       constexpr int q = decltype(Qc)::value;
-      if constexpr (kShifted) store<T>(d[q] + i, fl ? T(f[q] - w[q]) : splat<T>(0.0));
-      else store<T>(d[q] + i, fl ? f[q] : splat<T>(w[q]));
+      if constexpr (kShifted) store<T>(p[opp[q]] + i, fl ? T(v - w[q]) : splat<T>(0.0));
+      else store<T>(p[opp[q]] + i, fl ? v : splat<T>(w[q]));
+    };
+    const auto get = [&](auto Qc) {
+      constexpr int q = decltype(Qc)::value;
+      T v = load<T>(p[q] + i);
+      if constexpr (kShifted) v = v + w[q];
+      return v;
+    };
+    {
+      T f0 = get(std::integral_constant<int, 0>{});
+      col.template rest<Forcing::enabled>(f0, pre);
+      put(std::integral_constant<int, 0>{}, f0);
+    }
+    static_for<9>([&](auto P) {
+      constexpr int q = 2 * decltype(P)::value + 1;
+      T fq = get(std::integral_constant<int, q>{});
+      T fb = get(std::integral_constant<int, q + 1>{});
+      col.template pair<Forcing::enabled, q>(fq, fb, pre);
+      put(std::integral_constant<int, q>{}, fq);
+      put(std::integral_constant<int, q + 1>{}, fb);
     });
     const T u2 = fl ? T(ux * ux + uy * uy + uz * uz) : splat<T>(0.0);
     mx = u2 > mx ? u2 : mx;
@@ -118,33 +144,49 @@ LBM_INLINE void collide_nodes(const pop_t* const* s, pop_t* const* d, const std:
 }
 
 template <int VL, class Coll, class Forcing>
-LBM_INLINE void collide_row(const pop_t* const* s_in, pop_t* const* d_in, const std::uint8_t* __restrict__ m, int nx,
+LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__ m, int nx,
                             const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
   using namespace d3q19;
   typedef typename Vec<VL>::vd vd;
-  const pop_t* s[Q];
-  pop_t* d[Q];
-  for (int q = 0; q < Q; ++q) {
-    s[q] = s_in[q];
-    d[q] = d_in[q];
-  }
+  pop_t* p[Q];
+  for (int q = 0; q < Q; ++q) p[q] = p_in[q];
   vd mxv = splat<vd>(0.0);
   double mx = maxu2;
   long nb = nbad;
   int i = 0;
-  for (; i + VL <= nx; i += VL) collide_nodes<vd>(s, d, m, i, col, frc, abort_u2, mxv, nb);
-  for (; i < nx; ++i) collide_nodes<double>(s, d, m, i, col, frc, abort_u2, mx, nb);
+  for (; i + VL <= nx; i += VL) collide_nodes<vd>(p, m, i, col, frc, abort_u2, mxv, nb);
+  // the rest of the row in narrower vectors (VL/2, VL/4 lanes), then scalar: a scalar node
+  // costs nearly a full vector, and rows of e.g. 60 nodes leave 4 after the 8-lane vectors
+  if constexpr (VL >= 8) {
+    typedef typename Vec<VL / 2>::vd vh;
+    if (i + VL / 2 <= nx) {
+      vh mh = splat<vh>(0.0);
+      collide_nodes<vh>(p, m, i, col, frc, abort_u2, mh, nb);
+      for (int l = 0; l < VL / 2; ++l) mx = mh[l] > mx ? mh[l] : mx;
+      i += VL / 2;
+    }
+  }
+  if constexpr (VL >= 4) {
+    typedef typename Vec<2>::vd v2;
+    if (i + 2 <= nx) {
+      v2 m2 = splat<v2>(0.0);
+      collide_nodes<v2>(p, m, i, col, frc, abort_u2, m2, nb);
+      for (int l = 0; l < 2; ++l) mx = m2[l] > mx ? m2[l] : mx;
+      i += 2;
+    }
+  }
+  for (; i < nx; ++i) collide_nodes<double>(p, m, i, col, frc, abort_u2, mx, nb);
   for (int l = 0; l < VL; ++l) mx = mxv[l] > mx ? mxv[l] : mx;
   maxu2 = mx;
   nbad = nb;
 }
 
-// One z layer of the kernel (all rows j); soff/doff: read/write offsets per direction.
+// One z layer of the kernel (all rows j); soff: read offset per direction (the write offset of
+// direction q is soff[qbar]).
 struct LayerArgs {
   pop_t* F;
   const std::uint8_t* mask;
   const long* soff;
-  const long* doff;
   const Geometry* g;
   double abort_u2;
 };
@@ -153,13 +195,9 @@ LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, i
   using namespace d3q19;
   for (int j = 0; j < a.g->ny; ++j) {
     const long base = long(a.g->idx(0, j, k));
-    const pop_t* s[Q];
-    pop_t* d[Q];
-    for (int q = 0; q < Q; ++q) {
-      s[q] = a.F + base + a.soff[q];
-      d[q] = a.F + base + a.doff[q];
-    }
-    collide_row<VL>(s, d, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
+    pop_t* p[Q];
+    for (int q = 0; q < Q; ++q) p[q] = a.F + base + a.soff[q];
+    collide_row<VL>(p, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
   }
 }
 // The layer kernel compiled for each instruction set (function attributes, not -march, so
@@ -189,12 +227,11 @@ KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, doub
   const Geometry& g = L.g;
   const long N = long(g.N);
   const bool streaming = L.swapped;
-  long soff[Q], doff[Q];  // read / write offsets relative to the node index
+  long soff[Q];  // read offsets relative to the node index; f*_q is written at soff[qbar]
   for (int q = 0; q < Q; ++q) {
     soff[q] = streaming ? opp[q] * N - g.off[q] : q * N;
-    doff[q] = streaming ? q * N + g.off[q] : opp[q] * N;
   }
-  const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, doff, &g, abort_u2};
+  const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, &g, abort_u2};
   typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, double&, long&);
   const LayerFn fn = pick_isa<LayerFn>(&detail::layer_v4<Coll, Forcing>, &detail::layer_v3<Coll, Forcing>,
                                        &detail::layer_v2<Coll, Forcing>);
