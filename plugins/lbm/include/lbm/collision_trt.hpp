@@ -2,6 +2,7 @@
 // omega+ = 1/tau sets the viscosity; omega- from the magic parameter
 //   Lambda = (1/omega+ - 1/2)(1/omega- - 1/2)   (3/16: wall location independent of viscosity).
 #pragma once
+#include "lbm/collision_pieces.hpp"
 #include "lbm/d3q19.hpp"
 
 namespace lbm {
@@ -14,23 +15,10 @@ struct CollisionTRT {
     c.wm = 1.0 / (magic / (tau - 0.5) + 0.5);
     return c;
   }
-  // The collision of one node in pieces: prepare() once from the moments, then rest() and
-  // pair<q>() for q = 1, 3, .., 17 (the pair q, q+1) in any order; collide() is all of them.
-  // The bulk kernel calls the pieces one pair at a time (loaded, relaxed and stored before the
-  // next pair is loaded: few live values), the boundary code collide(). Same arithmetic.
+  // The collision in pieces (collision_pieces.hpp): rest() and pair<q>() for the pair q, q+1.
   // T: double or a GCC vector of doubles (several nodes at once, same arithmetic per lane)
-  template <class T>
-  struct Pre {
-    T rho, ux, uy, uz, Fx, Fy, Fz, u2, uF;
-  };
   template <bool Forced, class T>
-  LBM_INLINE Pre<T> prepare(T rho, T ux, T uy, T uz, T Fx, T Fy, T Fz) const {
-    const T u2 = 1.5 * (ux * ux + uy * uy + uz * uz);
-    const T uF = Forced ? T(ux * Fx + uy * Fy + uz * Fz) : d3q19::splat<T>(0.0);
-    return Pre<T>{rho, ux, uy, uz, Fx, Fy, Fz, u2, uF};
-  }
-  template <bool Forced, class T>
-  LBM_INLINE void rest(T& f0, const Pre<T>& m) const {
+  LBM_INLINE void rest(T& f0, const CollisionPre<T>& m) const {
     using namespace d3q19;
     const double sp = 1.0 - 0.5 * wp;
     const T eq = w0 * m.rho * (1.0 - m.u2);
@@ -39,7 +27,7 @@ struct CollisionTRT {
     f0 += d;
   }
   template <bool Forced, int q, class T>
-  LBM_INLINE void pair(T& fq, T& fb, const Pre<T>& m) const {
+  LBM_INLINE void pair(T& fq, T& fb, const CollisionPre<T>& m) const {
     using namespace d3q19;
     const double sp = 1.0 - 0.5 * wp, sm = 1.0 - 0.5 * wm;
     const T cu = cdot<q>(m.ux, m.uy, m.uz);
@@ -60,12 +48,7 @@ struct CollisionTRT {
   // f: pre-collision populations (in/out). F: force density (ignored unless Forced).
   template <bool Forced, class T>
   LBM_INLINE void collide(T* f, T rho, T ux, T uy, T uz, T Fx, T Fy, T Fz) const {
-    const Pre<T> m = prepare<Forced>(rho, ux, uy, uz, Fx, Fy, Fz);
-    rest<Forced>(f[0], m);
-    d3q19::static_for<9>([&](auto P) {
-      constexpr int q = 2 * decltype(P)::value + 1;
-      pair<Forced, q>(f[q], f[q + 1], m);
-    });
+    collide_in_pieces<Forced>(*this, f, rho, ux, uy, uz, Fx, Fy, Fz);
   }
 };
 

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "lbm/collision_pieces.hpp"
 #include "lbm/d3q19.hpp"
 #include "lbm/kernel_isa.hpp"
 #include "lbm/lattice.hpp"
@@ -111,7 +112,7 @@ LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
     // the collision pair by pair: each pair is loaded again (from L1: the moments just read
     // it), relaxed and stored before the next, so that only the moments stay live (the 19
     // populations kept in registers across the whole collision spill on x86-64)
-    const auto pre = col.template prepare<Forcing::enabled>(rho, ux, uy, uz, Fx, Fy, Fz);
+    const auto pre = collision_prepare<Forcing::enabled>(rho, ux, uy, uz, Fx, Fy, Fz);
     const auto put = [&](auto Qc, T v) {
       constexpr int q = decltype(Qc)::value;
       if constexpr (kShifted) store<T>(p[opp[q]] + i, fl ? T(v - w[q]) : splat<T>(0.0));
