@@ -1,0 +1,35 @@
+"""Cost of the sphere-link pass per link vs box height, from L3-resident to DRAM: bench_lbm.py's
+bed (radius 5 dx, BCC, solid fraction ~0.6) cut to the lower 70 % of a 60 x 60 x nz box.
+Tells whether the link pass is limited by memory (ns per link falls when the box fits the L3)
+or by the work per link (it does not: plugins/lbm/NOTES-perf.md, session 9).
+usage: OMP_NUM_THREADS=1 containers/run python3 bench/linksize.py MODULE_DIR NZ [NZ ...]
+       (MODULE_DIR: the folder holding lbmcore, e.g. build/python)"""
+import os
+import sys
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import lbmcore
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_lbm as B
+for nz in [int(a) for a in sys.argv[2:]]:
+    p = lbmcore.FluidParams(nx=B.NX, ny=B.NY, nz=nz, dx=B.DX, dt=B.DT, rho=B.RHO, eta=B.ETA, quiet=True, interpolated_bb=True)
+    F = p.faces; F[4] = lbmcore.Face.no_slip(); F[5] = lbmcore.Face.pressure_outlet(0.0); p.faces = F
+    fs = lbmcore.Fluid(p)
+    rng = np.random.default_rng(0)
+    pos, r = B.spheres_bcc(rng)
+    keep = pos[:, 2] < (0.7 * nz - 6) * B.DX
+    pos, r = pos[keep], r[keep]
+    vel = rng.normal(0, 0.01, pos.shape); om = rng.normal(0, 10.0, pos.shape)
+    fs.set_spheres(pos, r, vel=vel, omega=om); fs.step(2)
+    nl = fs.n_links()
+    steps = max(10, int(3e6 / nl))
+    res = []
+    for rd in range(3):
+        fs.reset_timings()
+        for _ in range(steps):
+            fs.step(1)
+        tm = fs.timings()
+        res.append((tm["sphere_bc"] / steps, tm["kernel"] / steps))
+    sb, kn = np.median(np.array(res), axis=0)
+    MB = (B.NX + 2) * (B.NY + 2) * (nz + 2) * 152 / 1e6
+    print(f"nz {nz:4d} ({MB:5.0f} MB) spheres {len(r):4d} links {nl:8d}: links {1e3*sb:6.2f} ms = {1e9*sb/nl:5.1f} ns/link; kernel {1e9*kn/(B.NX*B.NY*nz):5.1f} ns/node", flush=True)
