@@ -29,7 +29,7 @@ import bedio  # noqa: E402
 def snapshot_bed(grains, bed_meta, t=None, source=None):
     """(table, meta) of the bed formed by the grains sampled nearest to time t (None: the last
     sample). Raises ValueError naming the problem (no samples, t outside the sampled range,
-    grain ids that differ from the original bed's)."""
+    a sample with another number of grains than the bed; write_bed's check_bed does the rest)."""
     if len(grains) == 0:
         raise ValueError("grains: no samples")
     times = np.unique(grains["t"].to_numpy())
@@ -46,11 +46,9 @@ def snapshot_bed(grains, bed_meta, t=None, source=None):
         raise ValueError(f"grains at t = {ts} s: {len(s)} grains, the bed has {n}")
     meta = dict(bed_meta)
     table = s[bedio.COLUMNS].copy()
-    table["x"] = np.mod(table["x"].to_numpy(), meta["L_x"])
-    table["y"] = np.mod(table["y"].to_numpy(), meta["L_y"])
-    for c, L in (("x", meta["L_x"]), ("y", meta["L_y"])):   # mod can round up to L itself
-        v = table[c].to_numpy()
-        table[c] = np.where(v >= L, 0.0, v)
+    for c, L in (("x", meta["L_x"]), ("y", meta["L_y"])):
+        v = np.mod(table[c].to_numpy(), L)
+        table[c] = np.where(v >= L, 0.0, v)   # mod can round up to L itself
     mob = ~table["fixed"].to_numpy(dtype=bool)
     meta["H_s"] = float(table["z"].to_numpy()[mob].max() - meta["z_base"])
     meta["z_surface"] = meta["z_base"] + meta["H_s"]
