@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "lbm/bounce_back_sphere.hpp"
@@ -68,6 +69,48 @@ __attribute__((target("arch=x86-64-v4"))) int list_direction_v4(const std::uint3
   return nl;
 }
 
+// Stage 3's sums with AVX-512: O holds, per batch of links, 8 rows of kB values (Fx Fy Fz Tx Ty Tz,
+// BFL excess, 1); 8 links at a time are transposed in registers (8 x 8 doubles, 24 shuffles) and
+// each link's 8 values are added to its sphere's 64-byte accumulator with one vector load, add
+// and store (the scalar form: 8 loads, 8 adds and 8 stores per link). Same additions in the same
+// (link) order: the sums are bitwise those of the scalar loop. acc: 64-byte aligned.
+__attribute__((target("arch=x86-64-v4"))) void sum_links_v4(double* __restrict__ acc,
+                                                            const std::int32_t* __restrict__ ls,
+                                                            const double* __restrict__ O, int stride, int nb) {
+  constexpr int kA = SphereLinkRows::kAcc;
+  static_assert(kA == 8, "one zmm per sphere accumulator");
+  int b = 0;
+  for (; b + 8 <= nb; b += 8) {
+    __m512d r[8];
+    for (int m = 0; m < 8; ++m) r[m] = _mm512_load_pd(O + m * stride + b);
+    // t[2p] (links 0 2 4 6) and t[2p+1] (links 1 3 5 7): rows 2p, 2p+1 interleaved
+    __m512d t[8];
+    for (int p2 = 0; p2 < 4; ++p2) {
+      t[2 * p2] = _mm512_unpacklo_pd(r[2 * p2], r[2 * p2 + 1]);
+      t[2 * p2 + 1] = _mm512_unpackhi_pd(r[2 * p2], r[2 * p2 + 1]);
+    }
+    __m512d v[8];  // v[j]: link b + j, its 8 values in row order
+    for (int odd = 0; odd < 2; ++odd) {
+      const __m512d s0 = _mm512_shuffle_f64x2(t[odd], t[2 + odd], _MM_SHUFFLE(2, 0, 2, 0));
+      const __m512d s1 = _mm512_shuffle_f64x2(t[4 + odd], t[6 + odd], _MM_SHUFFLE(2, 0, 2, 0));
+      const __m512d s2 = _mm512_shuffle_f64x2(t[odd], t[2 + odd], _MM_SHUFFLE(3, 1, 3, 1));
+      const __m512d s3 = _mm512_shuffle_f64x2(t[4 + odd], t[6 + odd], _MM_SHUFFLE(3, 1, 3, 1));
+      v[0 + odd] = _mm512_shuffle_f64x2(s0, s1, _MM_SHUFFLE(2, 0, 2, 0));
+      v[4 + odd] = _mm512_shuffle_f64x2(s0, s1, _MM_SHUFFLE(3, 1, 3, 1));
+      v[2 + odd] = _mm512_shuffle_f64x2(s2, s3, _MM_SHUFFLE(2, 0, 2, 0));
+      v[6 + odd] = _mm512_shuffle_f64x2(s2, s3, _MM_SHUFFLE(3, 1, 3, 1));
+    }
+    for (int j = 0; j < 8; ++j) {
+      double* A = acc + kA * ls[b + j];
+      _mm512_store_pd(A, _mm512_add_pd(_mm512_load_pd(A), v[j]));
+    }
+  }
+  for (; b < nb; ++b) {
+    double* A = acc + kA * ls[b];
+    for (int m = 0; m < 8; ++m) A[m] += O[m * stride + b];
+  }
+}
+
 // All links of the fluid nodes of z layer k; acc: Fx Fy Fz Tx Ty Tz (BFL: excess, count) per
 // sphere (this thread). The links are taken direction by direction: (1) the nodes of the layer
 // that have links are listed once; then per direction q (2) the nodes with bit q are listed in
@@ -115,8 +158,11 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
   const double L0 = c.Ln[0], L1 = c.Ln[1], L2 = c.Ln[2];
   constexpr int kB = 64;  // links per batch of the SIMD stage
   // outputs of the SIMD stage
-  alignas(64) double OD[kB];
-  alignas(64) double OF[kB], OX[kB], OY[kB], OZ[kB], TX[kB], TY[kB], TZ[kB];
+  alignas(64) double OF[kB];
+  alignas(64) double O[kA][kB];  // per link: Fx Fy Fz Tx Ty Tz, BFL excess, 1 (the link count)
+  double *OX = O[0], *OY = O[1], *OZ = O[2], *TX = O[3], *TY = O[4], *TZ = O[5], *OD = O[6];
+  std::fill(O[6], O[6] + kB, 0.0);
+  std::fill(O[7], O[7] + kB, interp ? 1.0 : 0.0);
   std::int32_t ls[kB], tt[kB], xs[kB];  // owner, node (index into W), padded index (< 2^31: Fluid checks)
   for (int q = 1; q < Q; ++q) {
     // (2) the links of direction q, in node order
@@ -191,18 +237,22 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
         TZ[b] = r0 * fy - r1 * fx;
       }
       // (3) stores and sums per sphere, in link order
-      for (int b = 0; b < nb; ++b) {
-        pop_set(fw, xs[b] + wq, opp[q], OF[b]);  // the slot x pulls along qbar
-        double* A = acc + kA * ls[b];
-        A[0] += OX[b];
-        A[1] += OY[b];
-        A[2] += OZ[b];
-        A[3] += TX[b];
-        A[4] += TY[b];
-        A[5] += TZ[b];
-        if constexpr (interp) {
-          A[6] += OD[b];
-          A[7] += 1.0;
+      for (int b = 0; b < nb; ++b) pop_set(fw, xs[b] + wq, opp[q], OF[b]);  // the slot x pulls along qbar
+      if constexpr (wide) {
+        sum_links_v4(acc, ls, O[0], kB, nb);
+      } else {
+        for (int b = 0; b < nb; ++b) {
+          double* A = acc + kA * ls[b];
+          A[0] += OX[b];
+          A[1] += OY[b];
+          A[2] += OZ[b];
+          A[3] += TX[b];
+          A[4] += TY[b];
+          A[5] += TZ[b];
+          if constexpr (interp) {
+            A[6] += OD[b];
+            A[7] += 1.0;
+          }
         }
       }
     }
@@ -258,9 +308,11 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   }
   nt = nthreads < 1 ? 1 : nthreads;
   const std::size_t nacc = std::size_t(nt) * (kAcc * ns + 8);
-  work_.resize(nacc + 10 * ns);
-  work = work_.data();
-  std::fill(work_.begin(), work_.begin() + nacc, 0.0);
+  work_.resize(nacc + 10 * ns + 8);
+  work = work_.data();  // 64-byte aligned (each thread's block is a multiple of 8 doubles): sum_links_v4
+  const std::size_t mis = (reinterpret_cast<std::uintptr_t>(work) / sizeof(double)) % 8;
+  if (mis) work += 8 - mis;
+  std::fill(work, work + nacc, 0.0);
   double* so = work + nacc;  // sphere data in SoA, lattice units (v = w = 0 for fixed spheres)
   const double** dst[10] = {&c.soa.x, &c.soa.y, &c.soa.z, &c.soa.r2, &c.soa.vx, &c.soa.vy, &c.soa.vz, &c.soa.wx, &c.soa.wy, &c.soa.wz};
   for (int m = 0; m < 10; ++m) *dst[m] = so + m * ns;
