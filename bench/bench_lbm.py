@@ -48,6 +48,19 @@ def spheres_bcc(rng):
     return pos * DX, np.full(len(pos), 5.0 * DX)
 
 
+def fluid(nz=NZ, interpolated=True):
+    """The benchmark's fluid: NX x NY x nz, no-slip bottom, constant-pressure top, x/y periodic
+    (lbmcore imported here: the caller sets OMP_NUM_THREADS and sys.path first)."""
+    import lbmcore
+    p = lbmcore.FluidParams(nx=NX, ny=NY, nz=nz, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True,
+                            interpolated_bb=interpolated)
+    F = p.faces
+    F[4] = lbmcore.Face.no_slip()
+    F[5] = lbmcore.Face.pressure_outlet(0.0)
+    p.faces = F
+    return lbmcore.Fluid(p)
+
+
 def med(x):
     return float(np.median(x))
 
@@ -56,15 +69,6 @@ def run_one(threads, repeats, steps, variants):
     import lbmcore
     nodes = NX * NY * NZ
     padded = (NX + 2) * (NY + 2) * (NZ + 2)
-
-    def fluid(interpolated=True):
-        p = lbmcore.FluidParams(nx=NX, ny=NY, nz=NZ, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True,
-                                interpolated_bb=interpolated)
-        F = p.faces
-        F[4] = lbmcore.Face.no_slip()
-        F[5] = lbmcore.Face.pressure_outlet(0.0)
-        p.faces = F
-        return lbmcore.Fluid(p)
 
     f0 = fluid()
     f0.step(2)

@@ -8,13 +8,10 @@ import os
 import sys
 sys.path.insert(0, sys.argv[1])
 import numpy as np
-import lbmcore
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_lbm as B
 for nz in [int(a) for a in sys.argv[2:]]:
-    p = lbmcore.FluidParams(nx=B.NX, ny=B.NY, nz=nz, dx=B.DX, dt=B.DT, rho=B.RHO, eta=B.ETA, quiet=True, interpolated_bb=True)
-    F = p.faces; F[4] = lbmcore.Face.no_slip(); F[5] = lbmcore.Face.pressure_outlet(0.0); p.faces = F
-    fs = lbmcore.Fluid(p)
+    fs = B.fluid(nz)
     rng = np.random.default_rng(0)
     pos, r = B.spheres_bcc(rng)
     keep = pos[:, 2] < (0.7 * nz - 6) * B.DX
