@@ -190,7 +190,7 @@ def running_median(x, window: int) -> np.ndarray:
 
 def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
                  persist: int = 5, min_peak: float = 5e-3, shear_rate=None,
-                 flow_ratio: float = 0.5) -> dict[str, float]:
+                 flow_ratio: float = 0.5, rest_ratio: float = 1e-3) -> dict[str, float]:
     """Trigger time of a dense bed: first return of tan psi to zero after the creep
     phase has begun (SPEC 6). Instantaneous series, with this noise filter:
 
@@ -218,6 +218,13 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
        before it). 0.0 when it is not, NaN without a trigger or shear rate (or too few
        samples after t_trig).
 
+    With ``shear_rate``, the maximum of step 2 and the onset are taken over the samples where
+    the bed moves, |eps_dot_zx| >= ``rest_ratio`` times its largest value in the run: at rest
+    (a dense bed between two slips) tan psi is the ratio of two rates at the noise level and
+    its filtered value can exceed a creep's dilatancy many times (measured: 6 against a creep
+    peak of 0.75, at rates 1e-5 of the slips', thick dense bed at 26 deg); the search for the
+    crossing (step 3) is not restricted.
+
     Returns {'t_trig', 't_onset', 'tan_psi_max', 'flows_after'} (s, s, -, -); NaNs when not
     found.
     """
@@ -226,11 +233,18 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
     nan = {"t_trig": np.nan, "t_onset": np.nan, "tan_psi_max": np.nan, "flows_after": np.nan}
     if not np.any(np.isfinite(f)):
         return nan
-    fmax = float(np.nanmax(f))
+    fm = f
+    if shear_rate is not None:
+        g = np.abs(np.asarray(shear_rate, float))
+        if np.any(np.isfinite(g)):
+            fm = np.where(g >= rest_ratio * np.nanmax(g), f, np.nan)   # the bed moves
+    if not np.any(np.isfinite(fm)):
+        return nan
+    fmax = float(np.nanmax(fm))
     if fmax <= max(min_peak, 0.0):
         return nan | {"tan_psi_max": fmax}
     thr = 0.5 * fmax if onset is None else float(onset)
-    above = np.flatnonzero(np.nan_to_num(f, nan=-np.inf) >= thr)
+    above = np.flatnonzero(np.nan_to_num(fm, nan=-np.inf) >= thr)
     if len(above) == 0:
         return nan | {"tan_psi_max": fmax}
     i0 = int(above[0])

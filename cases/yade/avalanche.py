@@ -250,6 +250,30 @@ try:
                             text=True).stdout.strip() or "unknown"
 except OSError:
     commit = "unknown"
+
+
+def run_inputs(status):
+    """run.json without the wall times: every input in SI and the derived numbers (SPEC 5).
+    Written as checkpoint/run.json when the run starts (status "running", t_end the planned
+    end, for monitor.py), and completed into run.json when it ends."""
+    return {
+        "status": status, "backend": "yade", "profile": args.profile, "bed": str(args.bed),
+        "theta_deg": args.theta, "nu_0": nu0, "L_x": meta["L_x"], "L_y": meta["L_y"], "z_base": meta["z_base"],
+        "H_s": meta["H_s"], "N_mobile": meta["N_mobile"], "N_fixed": meta["N_fixed"], "d_mean": d_mean,
+        "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"], "gravity": list(gvec),
+        "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"], "kt": P["kt_over_kn"] * P["kn"],
+        "gamma_t": P["gamma_t"], "parameters": P, "t_end": P["t_end"],
+        "derived": {"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
+                    "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
+                    "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
+                    "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
+                                       "(cases/yade/demscene.py relax); then all velocities zeroed and t = 0"}},
+        "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
+    }
+
+
+ckpt.mkdir(parents=True, exist_ok=True)
+bedio.write_json(ckpt / "run.json", run_inputs("running"))   # for monitor.py
 print(fluid.startupLog())
 print(f"avalanche: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains), theta = {args.theta} deg, "
       f"profile {args.profile}, substeps {sub}, kappa {kappa:.3g}, {'resumed at t = %.4f s' % O.time if resume else 'from rest'}")
@@ -278,26 +302,13 @@ for name, final, cols in (("grains", "grains.parquet", G_COLS), ("fluid", "fluid
         df = df.sort_values(["t", "id1", "id2"], kind="stable", ignore_index=True)
     bedio.write_table(out / final, df)
 
-run = {
-    "status": "done", "backend": "yade", "profile": args.profile, "bed": str(args.bed),
-    "theta_deg": args.theta, "nu_0": nu0, "L_x": meta["L_x"], "L_y": meta["L_y"], "z_base": meta["z_base"],
-    "H_s": meta["H_s"], "N_mobile": meta["N_mobile"], "N_fixed": meta["N_fixed"], "d_mean": d_mean,
-    "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"], "gravity": list(gvec),
-    "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"], "kt": P["kt_over_kn"] * P["kn"],
-    "gamma_t": P["gamma_t"], "parameters": P, "t_end": O.time,
-    "derived": {"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
-                "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
-                "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
-                "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
-                                   "(cases/yade/demscene.py relax); then all velocities zeroed and t = 0"}},
-    "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
-    "wall_time_s": wall_before + wall_run,
-    "wall_split_s": {"total": wall_run, "fluid": time_fluid, "coupling": time_coupling,
-                     "output": time_output,
-                     "dem": wall_run - time_fluid - time_coupling - time_output,
-                     "note": "this process only (a resumed run counts from its restart)"},
-    "wall_per_simulated_s": wall_run / max(O.time - start_time, 1e-300),
-    "resumed": bool(resume),
-}
+run = {**run_inputs("done"), "t_end": O.time,
+       "wall_time_s": wall_before + wall_run,
+       "wall_split_s": {"total": wall_run, "fluid": time_fluid, "coupling": time_coupling,
+                        "output": time_output,
+                        "dem": wall_run - time_fluid - time_coupling - time_output,
+                        "note": "this process only (a resumed run counts from its restart)"},
+       "wall_per_simulated_s": wall_run / max(O.time - start_time, 1e-300),
+       "resumed": bool(resume)}
 bedio.write_json(out / "run.json", run)
 print(f"avalanche: done, t = {O.time:.4f} s in {wall_run:.1f} s wall; outputs in {out}")

@@ -125,6 +125,31 @@ def test_trigger_failure_vs_arrest():
     assert np.isnan(ob.trigger_time(t, -0.05 + 0.001 * np.sin(t), shear_rate=fail)["flows_after"])
 
 
+def test_trigger_ignores_tan_psi_at_rest():
+    """A dense bed's slip (dilation to 0.1 s, then the slip stops and psi decays through zero
+    as in test_trigger_failure_vs_arrest) followed from 0.2 s by a long rest, where the shear
+    rate is 1e-5 of the slip's and tan psi, their noise ratio, swings by +-20 A (the thick dense
+    bed at 26 deg between slips: filtered tan psi 6 at rest against a creep peak of 0.75): the
+    trigger must still be the slip's end (between the stop and the rest), judged an arrest,
+    with tan_psi_max the slip's (within 30 %). Without the shear rate the rest's noise takes
+    the maximum (the reason for the restriction)."""
+    A, g0 = 0.1, 0.5
+    t = np.arange(0, 0.6, 1e-3)
+    for seed in range(10):
+        rng = np.random.default_rng(200 + seed)
+        n = rng.normal(size=len(t))
+        psi = np.where(t < 0.1, A * np.sin(0.5 * np.pi * t / 0.1),
+                       A * (np.exp(-(t - 0.1) / 0.02) - 0.3)) + 0.1 * A * n
+        rest = t >= 0.2
+        psi[rest] = 20 * A * rng.standard_cauchy(size=rest.sum()).clip(-50, 50)
+        g = np.where(t < 0.1, g0, np.where(rest, 1e-5 * g0, 1e-3 * g0)) * (1 + 0.1 * rng.normal(size=len(t)))
+        r = ob.trigger_time(t, psi, shear_rate=g)
+        assert 0.1 < r["t_trig"] < 0.2 and r["flows_after"] == 0.0, r
+        assert r["tan_psi_max"] == pytest.approx(A, rel=0.3), r
+    r0 = ob.trigger_time(t, psi)
+    assert r0["tan_psi_max"] > 2 * A, r0
+
+
 def test_values_at():
     v = ob.values_at([0, 1, 2], {"nu": [0.6, 0.59, 0.58]}, 1.5)
     assert v["nu"] == pytest.approx(0.585)
