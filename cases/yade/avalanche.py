@@ -100,6 +100,7 @@ else:
     ]
     O.dt = P["dt_dem"]
     state = {"parts": 0, "wall": 0.0, "relax": {"steps": relax_steps, "unbalanced": relax_ub}}
+fluid.threads = int(P["threads"])   # the fluid's OpenMP threads (YADE's DEM: yade -j, default 1)
 try:
     fluid.build() if not resume else None   # all lattice checks (tau, whole dx, ...) before any output
 except Exception as e:  # noqa: BLE001

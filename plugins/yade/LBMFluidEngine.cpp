@@ -7,11 +7,32 @@
 #include <lbm/errors.hpp>
 #include <lbm/fluid.hpp>
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 namespace yade {
+
+namespace {
+	// OpenMP thread count of the fluid calls: n > 0 sets it for the scope (this thread's
+	// nthreads-var, which the core's parallel regions use), YADE's own count restored after.
+	struct FluidThreads {
+		int  saved;
+		bool on;
+		explicit FluidThreads(int n)
+		        : saved(omp_get_max_threads())
+		        , on(n > 0)
+		{
+			if (on) omp_set_num_threads(n);
+		}
+		~FluidThreads()
+		{
+			if (on) omp_set_num_threads(saved);
+		}
+	};
+}
 
 YADE_PLUGIN((LBMFluidEngine));
 
@@ -60,6 +81,7 @@ void LBMFluidEngine::buildFluid()
 	if (!(zTop > zBottom)) fail("zTop = " + std::to_string(double(zTop)) + " must be > zBottom = " + std::to_string(double(zBottom)) + " [m]");
 	if (!(scene->dt > 0)) fail("O.dt must be > 0 before the fluid is built");
 	if (substeps < 0) fail("substeps = " + std::to_string(substeps) + " must be >= 0 (0 = derived)");
+	if (threads < 0) fail("threads = " + std::to_string(threads) + " must be >= 0 (0 = YADE's count, yade -j)");
 	if (substeps == 0) {
 		if (!(latticeVelocity > 0)) fail("latticeVelocity = " + std::to_string(double(latticeVelocity)) + " must be > 0 [m/s]");
 		substeps = std::max(1, int(std::lround(double(dx / latticeVelocity / scene->dt))));
@@ -97,6 +119,7 @@ void LBMFluidEngine::buildFluid()
 	if ((top == "periodic") != (bottom == "periodic")) fail("top and bottom must both be 'periodic' or neither");
 	p.body_accel = { double(fluidAccel[0]), double(fluidAccel[1]), double(fluidAccel[2]) };
 	try {
+		const FluidThreads nt(threads); // first touch of the lattice by the threads that will step it
 		fluid = std::make_shared<lbm::Fluid>(p);
 	} catch (const std::exception& e) {
 		fail(e.what());
@@ -162,7 +185,9 @@ void LBMFluidEngine::action()
 		timeCoupling += seconds(t0, t1);
 		fluid->set_spheres(n, x_.data(), y_.data(), z_.data(), r_.data(), vx_.data(), vy_.data(), vz_.data(), wx_.data(),
 		                   wy_.data(), wz_.data(), fixed_.data());
+		if (threads < 0) fail("threads = " + std::to_string(threads) + " must be >= 0 (0 = YADE's count, yade -j)");
 		try {
+			const FluidThreads nt(threads);
 			fluid->step();
 		} catch (const std::exception& e) {
 			throw std::runtime_error(std::string("LBMFluidEngine: ") + e.what() + " (DEM iteration " + std::to_string(scene->iter) + ")");
@@ -256,6 +281,7 @@ void LBMFluidEngine::loadFluid(const std::string& path)
 {
 	if (!fluid) buildFluid();
 	try {
+		const FluidThreads nt(threads);
 		fluid->load(path);
 	} catch (const std::exception& e) {
 		fail(e.what());
@@ -266,6 +292,7 @@ void LBMFluidEngine::loadFluid(const std::string& path)
 std::string LBMFluidEngine::startupLog()
 {
 	if (!fluid) buildFluid();
+	const FluidThreads nt(threads); // the log names the thread count the steps will use
 	return fluid->startup_log();
 }
 

@@ -58,7 +58,7 @@ def test_killed_run_resumes_and_finished_run_is_kept(tmp_path):
     assert job_counts(p3.stdout) == {} and "Nothing to be done" in p3.stdout + p3.stderr
 
 
-def test_run_backend_checks(tmp_path):
+def test_run_backend_checks(tmp_path, monkeypatch):
     d = tmp_path / "run"
     d.mkdir()
     assert run_backend.find_checkpoint(str(d)) is None
@@ -73,6 +73,13 @@ def test_run_backend_checks(tmp_path):
     assert "status 'running'" in run_backend.check_outputs(str(d))
     (d / "run.json").write_text(json.dumps({"status": "done"}))
     assert run_backend.check_outputs(str(d)) is None
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
     argv = run_backend.backend_argv("yade", "b.parquet", "quick", "26", "o", True)
     assert argv[-12:] == ["-n", "-x", "cases/yade/avalanche.py", "--bed", "b.parquet", "--profile",
                           "quick", "--theta", "26", "--out", "o", "--resume"]
+    # the rule's threads (OMP_NUM_THREADS) reach the fluid as a parameter: YADE resets the
+    # variable to 1 unless started with -j
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")
+    for backend in ("yade", "liggghts"):
+        argv = run_backend.backend_argv(backend, "b.parquet", "quick", "26", "o", False)
+        assert argv[-2:] == ["--set", "threads=3"], argv

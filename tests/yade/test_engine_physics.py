@@ -33,3 +33,19 @@ def test_fixed_bed_momentum_balance(run_yade):
     assert abs(fx - drive) <= 0.01 * drive, (fx, drive)
     assert abs(fy) <= 0.01 * drive and abs(fz) <= 0.01 * drive
     assert r["mean_ux"] > 0
+
+
+def test_fluid_threads(run_yade):
+    """LBMFluidEngine.threads sets the fluid's OpenMP threads (YADE itself runs 1 without -j):
+    the startup log names 2 threads for threads = 2; an engine with threads = 0 built after it
+    gets YADE's count again (the setting is scoped to the fluid calls); the forces of 1 and 2
+    threads agree to round-off (the per-thread sums are added in another order: tolerance
+    1e-12 relative, the sums being of O(1e4) link terms of similar size); threads < 0 is an
+    error naming the parameter."""
+    r = run_yade("yade_threads.py", 100)
+    assert (r["threads1"], r["threads2"], r["threads0"]) == (1, 2, 1), r
+    F1, F2, F0 = (np.array(r[k]) for k in ("F1", "F2", "F0"))
+    assert F1[0] > 0
+    np.testing.assert_allclose(F2, F1, rtol=1e-12, atol=1e-12 * abs(F1[0]))
+    np.testing.assert_array_equal(F0, F1)
+    assert "threads = -1 must be >= 0" in r["bad"], r["bad"]

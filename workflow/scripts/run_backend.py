@@ -6,6 +6,7 @@
 Calls (from the checkout root) the backend's script exactly as its contract says:
     $IMMERSED_YADE -n -x cases/yade/avalanche.py --bed BED --profile P --theta T --out DIR [--resume]
     $IMMERSED_PYTHON cases/liggghts/avalanche.py --bed BED --profile P --theta T --out DIR [--resume]
+(both with `--set threads=$OMP_NUM_THREADS` when that is set: the rule's threads go to the fluid)
 ($IMMERSED_YADE defaults to `yade`, $IMMERSED_PYTHON to this Python), adding --resume when DIR holds a checkpoint: any
 entry whose name starts with "checkpoint" (a file, or a non-empty folder). After the
 script returns 0 it checks that the four schema files exist and that run.json says
@@ -38,16 +39,24 @@ def find_checkpoint(folder: str) -> str | None:
     return max(found, key=os.path.getmtime) if found else None
 
 
+def threads_set() -> list[str]:
+    """`--set threads=N` from OMP_NUM_THREADS (the rule's `threads:`), for the YADE and LIGGGHTS
+    scripts: YADE resets OMP_NUM_THREADS to 1 unless started with -j, and the LIGGGHTS script
+    sets it from its `threads` parameter, so the job's threads reach the fluid only this way."""
+    n = os.environ.get("OMP_NUM_THREADS", "").strip()
+    return ["--set", f"threads={int(n)}"] if n.isdigit() and int(n) >= 1 else []
+
+
 def backend_argv(backend: str, bed: str, profile: str, theta: str, out: str, resume: bool) -> list[str]:
     if backend == "yade":
         exe = shlex.split(os.environ.get("IMMERSED_YADE", "yade"))
         argv = exe + ["-n", "-x", "cases/yade/avalanche.py", "--bed", bed, "--profile", profile,
-                      "--theta", str(theta), "--out", out]
+                      "--theta", str(theta), "--out", out] + threads_set()
         return argv + (["--resume"] if resume else [])
     if backend == "liggghts":
         exe = shlex.split(os.environ.get("IMMERSED_PYTHON", sys.executable))
         argv = exe + ["cases/liggghts/avalanche.py", "--bed", bed, "--profile", profile, "--theta", str(theta),
-                      "--out", out]
+                      "--out", out] + threads_set()
         return argv + (["--resume"] if resume else [])
     if backend == "openfoam":
         # the driver's restart state is DIR/case (it resumes when case/constant/ready exists,

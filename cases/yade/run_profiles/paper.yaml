@@ -23,4 +23,4 @@ sample_fluid: 1.0e-3     # [s]
 sample_contacts: 1.0e-2  # [s]
 checkpoint_wall_s: 1800  # wall seconds between checkpoints
 progress_wall_s: 30      # wall seconds between progress lines
-threads: 1               # OpenMP threads of YADE and the fluid
+threads: 1               # OpenMP threads of the fluid (YADE: LBMFluidEngine.threads; its DEM runs with yade -j, default 1; LIGGGHTS: the whole process)

@@ -1,0 +1,44 @@
+"""Run inside YADE (started without -j: one OpenMP thread): the same periodic fluid driven
+through fixed grains with LBMFluidEngine.threads = 1 and = 2, then a third engine with
+threads = 0 (YADE's count), and a bad value. Prints RESULT {json}: the total hydrodynamic
+force after the steps and the thread count each startup log names."""
+import json
+import re
+import sys
+
+from yade import O
+from yade.wrapper import *  # noqa
+from yade import utils
+
+dx, rho_f, eta, n = 1e-4, 1000.0, 0.025, 40   # 40^3 nodes: above the core's parallel threshold
+dt_lbm = 0.5 * rho_f * dx * dx / (3 * eta)     # tau = 1
+steps = int(sys.argv[1]) if len(sys.argv) > 1 else 100
+
+
+def run(threads):
+    O.reset()
+    O.periodic = True
+    O.cell.setBox(n * dx, n * dx, n * dx)
+    mat = FrictMat(density=2600)
+    for c in [(10, 10, 10), (30, 10, 21), (10, 30, 30), (30, 30, 8), (20, 20, 36)]:
+        O.bodies.append(utils.sphere(tuple(ci * dx for ci in c), 6.3 * dx, fixed=True, material=mat))
+    e = LBMFluidEngine(label="fluid", dx=dx, zBottom=0, zTop=n * dx, top="periodic", bottom="periodic", rho=rho_f,
+                       eta=eta, substeps=1, fluidAccel=(0.02, 0, 0), interpolated=True, threads=threads)
+    O.engines = [ForceResetter(), e, NewtonIntegrator(damping=0, gravity=(0, 0, 0))]
+    O.dt = dt_lbm
+    log = e.startupLog()
+    O.run(steps, True)
+    nt = int(re.search(r"(\d+) OpenMP threads", log).group(1))
+    return list(e.totalHydroForce), nt
+
+
+res = {}
+for t in (1, 2, 0):
+    F, nt = run(t)
+    res[f"F{t}"], res[f"threads{t}"] = F, nt
+try:
+    run(-1)
+    res["bad"] = ""
+except Exception as ex:  # noqa: BLE001
+    res["bad"] = str(ex)
+print("RESULT " + json.dumps(res))
