@@ -41,7 +41,7 @@ def test_fluid_threads(run_yade):
     gets YADE's count again (the setting is scoped to the fluid calls); the forces of 1 and 2
     threads agree to round-off (the per-thread sums are added in another order: tolerance
     1e-12 relative, the sums being of O(1e4) link terms of similar size); threads < 0 is an
-    error naming the parameter."""
+    error naming the parameter; the attribute is not written into saved scenes."""
     r = run_yade("yade_threads.py", 100)
     assert (r["threads1"], r["threads2"], r["threads0"]) == (1, 2, 1), r
     F1, F2, F0 = (np.array(r[k]) for k in ("F1", "F2", "F0"))
@@ -49,3 +49,7 @@ def test_fluid_threads(run_yade):
     np.testing.assert_allclose(F2, F1, rtol=1e-12, atol=1e-12 * abs(F1[0]))
     np.testing.assert_array_equal(F0, F1)
     assert "threads = -1 must be >= 0" in r["bad"], r["bad"]
+    # not saved with the scene: adding a saved attribute shifts YADE's serialization, and a
+    # checkpoint written before it then fails to load (measured: O.load of an older
+    # checkpoint scene raised "basic_string::_M_replace_aux")
+    assert r["saved_machWarn"] and not r["saved_threads"], r

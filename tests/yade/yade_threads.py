@@ -36,6 +36,12 @@ res = {}
 for t in (1, 2, 0):
     F, nt = run(t)
     res[f"F{t}"], res[f"threads{t}"] = F, nt
+# the scene format: `threads` is not saved (scenes saved before it existed must still load)
+import os, tempfile  # noqa: E401,E402
+with tempfile.TemporaryDirectory() as d:
+    O.save(os.path.join(d, "s.xml"))
+    xml = open(os.path.join(d, "s.xml")).read()
+res["saved_threads"], res["saved_machWarn"] = "<threads" in xml, "<machWarn" in xml
 try:
     run(-1)
     res["bad"] = ""
