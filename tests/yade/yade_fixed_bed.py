@@ -6,23 +6,18 @@ import sys
 
 from yade import O
 from yade.wrapper import *  # noqa
-from yade import utils
+import os
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade sets argv[0] to the script
+import yade_scenes  # noqa: E402
 
 dx, rho_f, eta = 1e-4, 1000.0, 0.025
 n = 16
 dt_lbm = 0.5 * rho_f * dx * dx / (3 * eta)     # tau = 1
 accel = 0.02                                      # [m/s^2] along x
 steps = int(sys.argv[1]) if len(sys.argv) > 1 else 3000
-O.reset()
-O.periodic = True
-O.cell.setBox(n * dx, n * dx, n * dx)
-mat = FrictMat(density=2600)
-for c in [(4, 4, 4), (12, 4, 8.5), (4, 12, 12), (12, 12, 3.3), (8, 8, 14.7)]:
-    O.bodies.append(utils.sphere(tuple(ci * dx for ci in c), 2.6 * dx, fixed=True, material=mat))
-e = LBMFluidEngine(label="fluid", dx=dx, zBottom=0, zTop=n * dx, top="periodic", bottom="periodic",
-                   rho=rho_f, eta=eta, substeps=1, fluidAccel=(accel, 0, 0), interpolated=True)
-O.engines = [ForceResetter(), e, NewtonIntegrator(damping=0, gravity=(0, 0, 0))]
-O.dt = dt_lbm
+e = yade_scenes.periodic_fixed_bed(n, dx, [(4, 4, 4), (12, 4, 8.5), (4, 12, 12), (12, 12, 3.3), (8, 8, 14.7)],
+                                   2.6 * dx, dt_lbm, rho_f, eta, accel)
 O.run(steps, True)
 import lbmcore  # noqa: F401  (only to assert the module and the engine agree on the build)
 prof = e.profiles()

@@ -8,7 +8,10 @@ import sys
 
 from yade import O
 from yade.wrapper import *  # noqa
-from yade import utils
+import os
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade sets argv[0] to the script
+import yade_scenes  # noqa: E402
 
 dx, rho_f, eta, n = 1e-4, 1000.0, 0.025, 40   # 40^3 nodes: above the core's parallel threshold
 dt_lbm = 0.5 * rho_f * dx * dx / (3 * eta)     # tau = 1
@@ -16,16 +19,8 @@ steps = int(sys.argv[1]) if len(sys.argv) > 1 else 100
 
 
 def run(threads):
-    O.reset()
-    O.periodic = True
-    O.cell.setBox(n * dx, n * dx, n * dx)
-    mat = FrictMat(density=2600)
-    for c in [(10, 10, 10), (30, 10, 21), (10, 30, 30), (30, 30, 8), (20, 20, 36)]:
-        O.bodies.append(utils.sphere(tuple(ci * dx for ci in c), 6.3 * dx, fixed=True, material=mat))
-    e = LBMFluidEngine(label="fluid", dx=dx, zBottom=0, zTop=n * dx, top="periodic", bottom="periodic", rho=rho_f,
-                       eta=eta, substeps=1, fluidAccel=(0.02, 0, 0), interpolated=True, threads=threads)
-    O.engines = [ForceResetter(), e, NewtonIntegrator(damping=0, gravity=(0, 0, 0))]
-    O.dt = dt_lbm
+    e = yade_scenes.periodic_fixed_bed(n, dx, [(10, 10, 10), (30, 10, 21), (10, 30, 30), (30, 30, 8), (20, 20, 36)],
+                                       6.3 * dx, dt_lbm, rho_f, eta, 0.02, threads=threads)
     log = e.startupLog()
     O.run(steps, True)
     nt = int(re.search(r"(\d+) OpenMP threads", log).group(1))
