@@ -190,7 +190,8 @@ def running_median(x, window: int) -> np.ndarray:
 
 def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
                  persist: int = 5, min_peak: float = 5e-3, shear_rate=None,
-                 flow_ratio: float = 0.5, rest_ratio: float = 1e-3) -> dict[str, float]:
+                 flow_ratio: float = 0.5, rest_ratio: float = 1e-3,
+                 arrest_ratio: float = 0.1) -> dict[str, float]:
     """Trigger time of a dense bed: first return of tan psi to zero after the creep
     phase has begun (SPEC 6). Instantaneous series, with this noise filter:
 
@@ -217,6 +218,20 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
        a crossing found in the noise of psi after an arrest is judged against the slip
        before it). 0.0 when it is not, NaN without a trigger or shear rate (or too few
        samples after t_trig).
+
+    5. (with ``shear_rate``) a dense bed can creep in slips that stop and restart (the 6 d
+       0.62 bed at 26 deg, eta/10: psi crosses zero at 0.38 s, the bed runs on, nearly stops
+       at 0.56-0.58 s, creeps again and fails from ~0.9 s). A crossing is the trigger only if
+       the bed flows after it (step 4) and does not stop later in the record: the running
+       median of |eps_dot_zx| over ``window`` samples never falls below ``arrest_ratio``
+       times the creep-phase median (default 0.1: that near-stop is 0.03-0.05 of its creep
+       median, rests between slips 1e-5..1e-3, the slowest creep samples ~0.5). Otherwise
+       the search goes on to the next crossing; a later crossing is judged (steps 4 and 5)
+       against the creep phase before the first crossing, not against the rests since (the
+       noise crossings of a bed at rest would otherwise "flow" against their own rest). When no crossing passes, the first one is
+       returned as before (an arrest, flows_after 0, or undecided, NaN). On a record that
+       ends while the bed moves, flows_after 1 means "flowing from t_trig to the end of the
+       record": a later stop would move the trigger.
 
     With ``shear_rate``, the maximum of step 2 and the onset are taken over the samples where
     the bed moves, |eps_dot_zx| >= ``rest_ratio`` times its largest value in the run: at rest
@@ -248,26 +263,52 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
     if len(above) == 0:
         return nan | {"tan_psi_max": fmax}
     i0 = int(above[0])
+    first, gm = None, None
     for i in range(i0, len(f) - 1):
         if f[i] > 0 and f[i + 1] <= 0:
             after = f[i + 1: i + 1 + persist]
             if np.all(np.nan_to_num(after, nan=-np.inf) < thr):
                 tc = t[i] + (t[i + 1] - t[i]) * f[i] / (f[i] - f[i + 1])
-                return {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
-                        "flows_after": _flows_after(shear_rate, i0, i, window, flow_ratio)}
-    return nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
+                if first is None:
+                    i1 = i          # the creep phase, i0..i1, is the reference of steps 4, 5
+                res = {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
+                       "flows_after": _flows_after(shear_rate, i0, i, window, flow_ratio, i1)}
+                if shear_rate is None:
+                    return res
+                first = res if first is None else first
+                if gm is None:
+                    gm = running_median(np.abs(np.asarray(shear_rate, float)), window)
+                if res["flows_after"] == 1.0 and not _stops_later(shear_rate, gm, i0, i1, i,
+                                                                  window, arrest_ratio):
+                    return res          # step 5
+    return first if first is not None else nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
 
 
-def _flows_after(shear_rate, i0: int, i: int, window: int, flow_ratio: float) -> float:
+def _stops_later(shear_rate, gm, i0: int, i1: int, i: int, window: int,
+                 arrest_ratio: float) -> bool:
+    """trigger_time step 5: whether the bed stops after the crossing at sample i: gm, the
+    running median of |shear rate| over ``window``, falls below arrest_ratio times the median
+    of |shear rate| over the creep phase i0..i1 (up to the first crossing), from half a window
+    past the crossing to the end of the record."""
+    g = np.abs(np.asarray(shear_rate, float))
+    later = gm[i + 1 + window // 2:]
+    ref = np.nanmedian(g[i0: i1 + 1])
+    return bool(np.any(later[np.isfinite(later)] < arrest_ratio * ref))
+
+
+def _flows_after(shear_rate, i0: int, i: int, window: int, flow_ratio: float,
+                 i1: int | None = None) -> float:
     """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i0 = creep onset, i = last sample
-    before t_trig."""
+    before t_trig, i1 = end of the creep phase (default i; step 5's later crossings are judged
+    against the creep before the first one, not against the rests since)."""
+    i1 = i if i1 is None else i1
     if shear_rate is None:
         return np.nan
     g = np.asarray(shear_rate, float)
     # the "after" window starts half a window past t_trig: t_trig comes from a running median
     # of that width and can lead the true return of psi by up to half of it
     a0 = i + 1 + window // 2
-    before, after = g[i0: i + 1], g[a0: a0 + window]
+    before, after = g[i0: i1 + 1], g[a0: a0 + window]
     if len(after) < window or not np.any(np.isfinite(before)) or not np.any(np.isfinite(after)):
         return np.nan
     return float(np.nanmedian(after) >= flow_ratio * np.nanmedian(before))

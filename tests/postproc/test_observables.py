@@ -150,6 +150,30 @@ def test_trigger_ignores_tan_psi_at_rest():
     assert r0["tan_psi_max"] > 2 * A, r0
 
 
+def test_trigger_skips_a_crossing_followed_by_a_stop():
+    """Step 5 of trigger_time: a dense bed dilates and flows (psi = A), psi crosses zero at
+    0.3 s while it still flows, the bed nearly stops at 0.45-0.5 s (shear rate 0.04 of its
+    creep rate: the 6 d 0.62 bed at 26 deg, eta/10, at 0.56-0.58 s), dilates again and crosses
+    zero for good at 0.8 s, flowing to the end. The trigger is the second crossing (within the
+    9-sample filter's 5 ms), judged a failure; with a slowdown to 0.3 of the creep rate instead
+    of a stop (above arrest_ratio = 0.1) it stays the first; arrest_ratio = 0 gives the first."""
+    A, g0 = 0.1, 0.5
+    t = np.arange(0, 1.0, 1e-3)
+    psi = np.select([t < 0.3, t < 0.5, t < 0.8], [A, -A, A], -0.3 * A)
+    for seed in range(10):
+        rng = np.random.default_rng(300 + seed)
+        noisy = psi + 0.1 * A * rng.normal(size=len(t))
+        n = 1.0 + 0.1 * rng.normal(size=len(t))
+        dip = (t >= 0.45) & (t < 0.5)
+        stop = np.where(dip, 0.04 * g0, g0) * n
+        slow = np.where(dip, 0.3 * g0, g0) * n
+        r = ob.trigger_time(t, noisy, shear_rate=stop)
+        assert abs(r["t_trig"] - 0.8) < 0.005 and r["flows_after"] == 1.0, r
+        for kw, g in (({}, slow), ({"arrest_ratio": 0.0}, stop)):
+            r1 = ob.trigger_time(t, noisy, shear_rate=g, **kw)
+            assert abs(r1["t_trig"] - 0.3) < 0.005 and r1["flows_after"] == 1.0, (kw, r1)
+
+
 def test_values_at():
     v = ob.values_at([0, 1, 2], {"nu": [0.6, 0.59, 0.58]}, 1.5)
     assert v["nu"] == pytest.approx(0.585)
