@@ -221,15 +221,16 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
 
     5. (with ``shear_rate``) a dense bed can creep in slips that stop and restart (the 6 d
        0.62 bed at 26 deg, eta/10: psi crosses zero at 0.38 s, the bed runs on, nearly stops
-       at 0.56-0.58 s, creeps again and fails from ~0.9 s). A crossing is the trigger only if
+       at 0.56-0.58 s, creeps again and fails at 1.16 s). A crossing is the trigger only if
        the bed flows after it (step 4) and does not stop later in the record: the running
        median of |eps_dot_zx| over ``window`` samples never falls below ``arrest_ratio``
        times the creep-phase median (default 0.1: that near-stop is 0.03-0.05 of its creep
        median, rests between slips 1e-5..1e-3, the slowest creep samples ~0.5). Otherwise
        the search goes on to the next crossing; a later crossing is judged (steps 4 and 5)
        against the creep phase before the first crossing, not against the rests since (the
-       noise crossings of a bed at rest would otherwise "flow" against their own rest). When no crossing passes, the first one is
-       returned as before (an arrest, flows_after 0, or undecided, NaN). On a record that
+       noise crossings of a bed at rest would otherwise "flow" against their own rest).
+       When no crossing passes, the first one is returned as before (an arrest,
+       flows_after 0, or undecided, NaN). On a record that
        ends while the bed moves, flows_after 1 means "flowing from t_trig to the end of the
        record": a later stop would move the trigger.
 
