@@ -229,8 +229,8 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
        the search goes on to the next crossing; a later crossing is judged (steps 4 and 5)
        against the creep phase before the first crossing, not against the rests since (the
        noise crossings of a bed at rest would otherwise "flow" against their own rest).
-       When no crossing passes, the first one is returned as before (an arrest,
-       flows_after 0, or undecided, NaN). On a record that
+       When no crossing passes, the first one is returned (flows_after 0: an arrest, at
+       once or later in the record; NaN: undecided). On a record that
        ends while the bed moves, flows_after 1 means "flowing from t_trig to the end of the
        record": a later stop would move the trigger.
 
@@ -276,12 +276,13 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
                        "flows_after": _flows_after(shear_rate, i0, i, window, flow_ratio, i1)}
                 if shear_rate is None:
                     return res
-                first = res if first is None else first
                 if gm is None:
                     gm = running_median(np.abs(np.asarray(shear_rate, float)), window)
-                if res["flows_after"] == 1.0 and not _stops_later(shear_rate, gm, i0, i1, i,
-                                                                  window, arrest_ratio):
-                    return res          # step 5
+                if res["flows_after"] == 1.0:
+                    if not _stops_later(shear_rate, gm, i0, i1, i, window, arrest_ratio):
+                        return res      # step 5
+                    res["flows_after"] = 0.0        # it flowed on, but stopped later
+                first = res if first is None else first
     return first if first is not None else nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
 
 

@@ -172,6 +172,11 @@ def test_trigger_skips_a_crossing_followed_by_a_stop():
         for kw, g in (({}, slow), ({"arrest_ratio": 0.0}, stop)):
             r1 = ob.trigger_time(t, noisy, shear_rate=g, **kw)
             assert abs(r1["t_trig"] - 0.3) < 0.005 and r1["flows_after"] == 1.0, (kw, r1)
+        # the same record with the bed stopping for good at 0.9 s: no crossing is followed by
+        # flow to the end, so the first is returned, judged an arrest (it stopped later)
+        ends = np.where(t >= 0.9, 1e-4 * g0, stop)
+        r2 = ob.trigger_time(t, noisy, shear_rate=ends)
+        assert abs(r2["t_trig"] - 0.3) < 0.005 and r2["flows_after"] == 0.0, r2
 
 
 def test_values_at():
