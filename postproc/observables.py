@@ -264,7 +264,7 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
     if len(above) == 0:
         return nan | {"tan_psi_max": fmax}
     i0 = int(above[0])
-    first, gm = None, None
+    first, gm, ref = None, None, None
     for i in range(i0, len(f) - 1):
         if f[i] > 0 and f[i + 1] <= 0:
             after = f[i + 1: i + 1 + persist]
@@ -273,37 +273,32 @@ def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
                 if first is None:
                     i1 = i          # the creep phase, i0..i1, is the reference of steps 4, 5
                 res = {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
-                       "flows_after": _flows_after(shear_rate, i0, i, window, flow_ratio, i1)}
+                       "flows_after": _flows_after(shear_rate, i0, i1, i, window, flow_ratio)}
                 if shear_rate is None:
                     return res
-                if gm is None:
-                    gm = running_median(np.abs(np.asarray(shear_rate, float)), window)
+                if gm is None:      # step 5's running median and creep-phase reference, once
+                    gm, ref = running_median(g, window), np.nanmedian(g[i0: i1 + 1])
                 if res["flows_after"] == 1.0:
-                    if not _stops_later(shear_rate, gm, i0, i1, i, window, arrest_ratio):
+                    if not _stops_later(gm, ref, i, window, arrest_ratio):
                         return res      # step 5
                     res["flows_after"] = 0.0        # it flowed on, but stopped later
                 first = res if first is None else first
     return first if first is not None else nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
 
 
-def _stops_later(shear_rate, gm, i0: int, i1: int, i: int, window: int,
-                 arrest_ratio: float) -> bool:
+def _stops_later(gm, ref: float, i: int, window: int, arrest_ratio: float) -> bool:
     """trigger_time step 5: whether the bed stops after the crossing at sample i: gm, the
-    running median of |shear rate| over ``window``, falls below arrest_ratio times the median
-    of |shear rate| over the creep phase i0..i1 (up to the first crossing), from half a window
+    running median of |shear rate| over ``window``, falls below arrest_ratio times ref (the
+    median of |shear rate| over the creep phase, up to the first crossing) from half a window
     past the crossing to the end of the record."""
-    g = np.abs(np.asarray(shear_rate, float))
     later = gm[i + 1 + window // 2:]
-    ref = np.nanmedian(g[i0: i1 + 1])
     return bool(np.any(later[np.isfinite(later)] < arrest_ratio * ref))
 
 
-def _flows_after(shear_rate, i0: int, i: int, window: int, flow_ratio: float,
-                 i1: int | None = None) -> float:
-    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i0 = creep onset, i = last sample
-    before t_trig, i1 = end of the creep phase (default i; step 5's later crossings are judged
-    against the creep before the first one, not against the rests since)."""
-    i1 = i if i1 is None else i1
+def _flows_after(shear_rate, i0: int, i1: int, i: int, window: int, flow_ratio: float) -> float:
+    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i0 = creep onset, i1 = end of the creep
+    phase (the first crossing: step 5's later crossings are judged against the creep before
+    it, not against the rests since), i = last sample before t_trig."""
     if shear_rate is None:
         return np.nan
     g = np.asarray(shear_rate, float)
