@@ -56,24 +56,41 @@ def make_bed(meta: dict, seed=0) -> pd.DataFrame:
 
 
 def creep_history(t, nu_0, nu_star=0.585, a=2.0, t_trig0=0.35, gdot_creep=0.05,
-                  gdot_growth=40.0):
-    """Prescribed strain-rate history (1/s) of a bed: dense (nu_0 > nu*): creep at
-    gamma_dot = gdot_creep with tan psi = tan psi+ sin(pi t / t_trig), tan psi+ =
-    a (nu_0 - nu*) (Eq. 13) and t_trig growing with nu_0; tan psi crosses 0 at
-    t_trig, dips below 0 and relaxes to 0 while the flow accelerates. Loose: immediate flow with small contractancy.
-    Returns gamma_dot(t), eps_dot_zz(t), tan_psi(t), t_trig."""
+                  gdot_growth=40.0, outcome="fail", psi_noise=0.0, brief_dilation=0.0, seed=0):
+    """Prescribed strain-rate history (1/s) of a bed.
+
+    Dense (nu_0 > nu*): creep at gamma_dot = gdot_creep with tan psi = tan psi+ sin(pi t /
+    t_trig), tan psi+ = a (nu_0 - nu*) (Eq. 13) and t_trig = t_trig0 (nu_0 - nu*) / 0.03;
+    tan psi crosses 0 at t_trig, dips below 0 and relaxes to 0. ``outcome`` 'fail': the
+    flow then accelerates (gamma_dot grows by gdot_growth per s); 'arrest': the slip stops
+    (gamma_dot decays with a 10 ms time constant to 1e-5 of the creep rate).
+    Loose (nu_0 <= nu*): immediate flow (gamma_dot grows from gdot_creep) with contractancy
+    tan psi = a (nu_0 - nu*) exp(-t / 0.15 s) (< 0); ``brief_dilation`` > 0 adds a dilation
+    pulse tan psi = +brief_dilation during the first 15 ms (inside the tilt transient).
+    ``psi_noise``: white noise (standard deviation, seeded) added to tan psi at every sample
+    (noisy creep: the filtered dilatancy of a slow creep crosses zero now and then).
+    Returns gamma_dot(t), eps_dot_zz(t), tan_psi(t), t_trig (0 for loose beds; the imposed
+    crossing also for an arrest)."""
     t = np.asarray(t, float)
+    if outcome not in ("fail", "arrest"):
+        raise ValueError(f"outcome = {outcome!r}: must be 'fail' or 'arrest'")
     if nu_0 > nu_star:
         tt = t_trig0 * (nu_0 - nu_star) / 0.03
         tp = a * (nu_0 - nu_star)
         t1 = 1.2 * tt      # tan psi crosses 0 at tt with a finite slope, dips, relaxes
         tan_psi = np.where(t < t1, tp * np.sin(np.pi * t / tt),
                            tp * np.sin(np.pi * t1 / tt) * np.exp(-(t - t1) / 0.03))
-        gd = np.where(t < tt, gdot_creep, gdot_creep + gdot_growth * (t - tt))
+        if outcome == "fail":
+            gd = np.where(t < tt, gdot_creep, gdot_creep + gdot_growth * (t - tt))
+        else:
+            gd = np.where(t < tt, gdot_creep, gdot_creep * (1e-5 + np.exp(-(t - tt) / 0.01)))
     else:
         tt = 0.0
-        tan_psi = -0.3 * (nu_star - nu_0) / 0.03 * np.exp(-t / 0.05) * 0.1
+        tan_psi = a * (nu_0 - nu_star) * np.exp(-t / 0.15)
+        tan_psi = np.where(t < 0.015, brief_dilation, tan_psi) if brief_dilation > 0 else tan_psi
         gd = gdot_creep + gdot_growth * t
+    if psi_noise > 0:
+        tan_psi = tan_psi + psi_noise * np.random.default_rng(seed).normal(size=len(t))
     return gd, -tan_psi * gd, tan_psi, tt
 
 

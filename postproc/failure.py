@@ -1,0 +1,314 @@
+"""Creep regime, trigger and failure of one run (SPEC 6), from its time series.
+
+Input: the per-sample scalars of :func:`postproc.observables.time_series` (t, eps_dot_zx,
+eps_zx, eps_zz, tan_psi, nu, and p_f0 when the run has a fluid) and the run's run.json
+(for the tilt transient). Every rule below is one documented step with its parameter in
+:class:`Rules`; times are in seconds and are converted to samples with the record's
+median sampling interval, so a record sampled every 1 ms or every 2 ms is judged alike.
+
+Windows
+-------
+* **Tilt transient** ``[0, t_transient)``: tilting the bed at t = 0 sets off a pressure
+  wave in the fluid (and an elastic response of the grains, much shorter); the paper
+  disregards "the initial peak value due to sudden inclination". It is excluded from
+  every decision and every creep average. ``t_transient`` = one round trip of sound
+  between the base and the open top of the fluid, 2 (z_top_fluid - z_base) / c_s with
+  c_s = (dx / dt_LBM) / sqrt(3) from run.json's ``derived`` block, at least
+  ``transient_min_s``; ``transient_s`` when given; ``transient_default_s`` for a record
+  without those numbers.
+* **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime
+  and gives the peak dilatancy tan psi+ (the peak at the start of the creep, not over
+  the record: a dense bed's dilatancy decays to zero at the trigger, and post-failure
+  noise must not set it).
+* **Creep window** ``[t_transient, t_creep_end]`` with t_creep_end = t_trig (else t_fail)
+  for a bed that fails, the end of the record otherwise: the creep averages (<R>,
+  Figs. 11, 12, 15, 16) use it.
+
+Filtering
+---------
+tan psi = -eps_dot_zz / eps_dot_zx is the ratio of two rates; where the bed is at rest
+both are noise and so is their ratio. A sample *moves* when |eps_dot_zx| >=
+``rest_ratio`` times the median |eps_dot_zx| over the early window (a threshold
+relative to the creep, not to post-failure flow rates, which are orders of magnitude
+larger); tan psi at samples that do not move is dropped, and what is left is smoothed
+by a centred running median over ``filter_s`` (9 ms: 9 samples at 1 ms), which rejects
+the spikes of the ratio. nu is smoothed by the same running median.
+
+Regime (step 1)
+---------------
+Over the early window: the secant dilatancy tan psi_early = -Delta eps_zz / Delta
+eps_zx (the ratio of the strain increments: robust where the instantaneous ratio is
+noisy), the change of nu and the mean p_f(0):
+
+* ``rest``: Delta eps_zx < ``rest_strain`` (the bed does not move),
+* ``dense``: tan psi_early > ``tan_psi_noise`` and (nu decreases or p_f(0) < 0): it
+  dilates, under suction,
+* ``loose``: tan psi_early < -``tan_psi_noise`` and (nu increases or p_f(0) > 0): it
+  contracts, the pore pressure at the base is positive,
+* ``neutral``: neither (the bed shears at constant volume: at the transition).
+
+The regime does not depend on whether a trigger is found.
+
+Failure (step 2)
+----------------
+A bed *fails* after sample i when it keeps moving to the end of the record: the
+running median of |eps_dot_zx| never falls below ``arrest_ratio`` times the creep
+reference (the median |eps_dot_zx| from t_transient to i), and over the last
+``filter_s`` of the record it is at least ``flow_ratio`` times that reference. A bed
+that stops (a dilatant slip arrested by the suction it creates, or a creep that dies)
+does not fail and has no trigger. ``fails`` is NaN where less than ``confirm_s`` of
+record follows i (undecided: the run must go on).
+
+End of dilation, t_fail (step 3, dense beds)
+--------------------------------------------
+The total dilation after the transient is D = nu_s(t_transient) - min nu_s (nu_s the
+smoothed nu); a bed that dilates by less than ``nu_noise`` has no t_fail. A sample is
+*settled* when nu_s never falls more than delta = max(``nu_noise``, ``settle_frac`` D)
+below its value there afterwards: every later dilation is within the fluctuations of
+a bed shearing at constant volume. t_fail is the first upward zero crossing of the
+smoothed p_f(0) (the suction the dilation created is released: the pore pressure at
+the base changes sign) after the creep onset at a settled sample, linearly
+interpolated, with the bed failing after it (step 2). Creep noise, slips and rests do
+not move t_fail: as long as the bed will dilate further it has not settled, and where
+it stops later it does not fail. NaN without a fluid record, and where no such
+crossing exists.
+
+Trigger, t_trig (step 4, the paper's definition)
+------------------------------------------------
+The first instant at which the dilatancy vanishes (psi = 0) with the bed then failing:
+the first downward zero crossing of the filtered tan psi after the creep onset (the
+first moving sample of the creep window where the filtered tan psi exceeds
+``tan_psi_noise``), linearly interpolated between its two samples, such that (a) no
+significant dilation follows it (nu_s never falls more than delta below its value at
+the crossing: a crossing in the noise of a creep that goes on dilating is not the
+trigger) and (b) the bed fails after it (step 2). NaN for beds that do not fail, for
+loose, neutral and resting beds, and when psi never crosses zero in the settled part.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+
+from .observables import running_median
+
+__all__ = ["Rules", "RULES", "transient_time", "window_samples", "creep_regime",
+           "settled", "fails_after", "analyse_failure", "REGIMES"]
+
+REGIMES = ("dense", "loose", "neutral", "rest")
+
+
+@dataclass(frozen=True)
+class Rules:
+    """Parameters of the rules of the module docstring (SI: seconds; the rest dimensionless)."""
+    transient_s: float | None = None      # tilt transient; None: from run.json (2 H_f / c_s)
+    transient_min_s: float = 0.005        # floor of the computed transient
+    transient_default_s: float = 0.02     # when run.json has no lattice numbers
+    early_s: float = 0.05                 # length of the early creep window
+    filter_s: float = 0.009               # running-median window (>= 3 samples, odd)
+    tan_psi_noise: float = 0.01           # |tan psi| below this: neither dilating nor contracting
+    rest_strain: float = 1e-4             # Delta eps_zx over the early window below this: at rest
+    rest_ratio: float = 0.01              # moving: |eps_dot_zx| >= rest_ratio x early median
+    arrest_ratio: float = 0.1             # stopped: running median < arrest_ratio x creep median
+    flow_ratio: float = 0.5               # flowing at the end: >= flow_ratio x creep median
+    settle_frac: float = 0.15             # delta = settle_frac x total dilation ...
+    nu_noise: float = 3e-4                # ... at least this
+    confirm_s: float = 0.05               # record needed after a decision point
+
+    def with_(self, **kw) -> "Rules":
+        return replace(self, **kw)
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+RULES = Rules()
+
+
+def transient_time(meta: dict | None, rules: Rules = RULES) -> float:
+    """Length (s) of the tilt transient: ``rules.transient_s`` when set, else one round trip
+    of sound between the base and the top of the fluid, 2 (z_top_fluid - z_base) / c_s,
+    c_s = (dx / dt_LBM) / sqrt(3) (run.json's ``derived`` block), at least
+    ``transient_min_s``; ``transient_default_s`` when run.json lacks those numbers."""
+    if rules.transient_s is not None:
+        return float(rules.transient_s)
+    der = (meta or {}).get("derived") or {}
+    try:
+        H_f = float(der["z_top_fluid"]) - float(meta["z_base"])
+        c_s = float(der["dx"]) / float(der["dt_LBM"]) / np.sqrt(3.0)
+        if H_f > 0 and c_s > 0 and np.isfinite(H_f / c_s):
+            return max(rules.transient_min_s, 2.0 * H_f / c_s)
+    except (KeyError, TypeError, ValueError):
+        pass
+    return float(rules.transient_default_s)
+
+
+def window_samples(t, seconds: float, minimum: int = 3) -> int:
+    """Number of samples (odd, >= minimum) covering ``seconds`` at the median sampling
+    interval of ``t``."""
+    t = np.asarray(t, float)
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    n = max(minimum, int(round(seconds / dt)) if dt > 0 else minimum)
+    return n if n % 2 else n + 1
+
+
+def _index_at(t, t_star: float) -> int:
+    """First sample at or after t_star (len(t) - 1 at most)."""
+    return int(min(np.searchsorted(np.asarray(t, float), t_star - 1e-12), len(t) - 1))
+
+
+def creep_regime(t, eps_zx, eps_zz, nu, p_f0, i0: int, i1: int, rules: Rules = RULES) -> dict:
+    """Step 1 of the module docstring on samples i0..i1 (the early window): regime,
+    tan_psi_early (secant), dnu_early, p_f0_early (mean; NaN without fluid), deps_zx_early."""
+    dzx = float(eps_zx[i1] - eps_zx[i0])
+    dzz = float(eps_zz[i1] - eps_zz[i0])
+    dnu = float(nu[i1] - nu[i0])
+    pf = float(np.mean(p_f0[i0: i1 + 1])) if p_f0 is not None else np.nan
+    tp = -dzz / dzx if dzx != 0 else np.nan
+    if not abs(dzx) >= rules.rest_strain:
+        reg = "rest"
+    elif tp > rules.tan_psi_noise and (dnu < 0 or pf < 0):
+        reg = "dense"
+    elif tp < -rules.tan_psi_noise and (dnu > 0 or pf > 0):
+        reg = "loose"
+    else:
+        reg = "neutral"
+    return {"regime": reg, "tan_psi_early": tp, "dnu_early": dnu, "p_f0_early": pf,
+            "deps_zx_early": dzx}
+
+
+def fails_after(g, gm, i: int, i0: int, w: int, n_confirm: int, rules: Rules = RULES,
+                moving=None) -> float:
+    """Step 2: 1.0 if the bed keeps moving from sample i to the end of the record, 0.0 if it
+    stops, NaN if fewer than n_confirm samples follow i. g = |eps_dot_zx|, gm its running
+    median over w samples, i0 the start of the creep window; the reference is the median of
+    g over the samples of i0..i that move (``moving``, all when None): a crossing found in
+    the noise of a long rest is judged against the creep before the rest, not against the
+    rest itself."""
+    n = len(g)
+    if n - 1 - i < n_confirm:
+        return np.nan
+    seg = g[i0: i + 1]
+    if moving is not None and np.any(moving[i0: i + 1]):
+        seg = seg[moving[i0: i + 1]]
+    ref = float(np.nanmedian(seg))
+    if not ref > 0:
+        return 0.0
+    later = gm[min(n - 1, i + 1 + w // 2):]
+    later = later[np.isfinite(later)]
+    if len(later) and np.any(later < rules.arrest_ratio * ref):
+        return 0.0
+    end = float(np.nanmedian(g[max(i + 1, n - w):]))
+    return float(end >= rules.flow_ratio * ref)
+
+
+def settled(nu_s, i0: int, rules: Rules = RULES) -> dict:
+    """Step 3's settling test on the smoothed nu from sample i0: {'dilation': D, 'delta':
+    delta, 'ok': bool array over all samples (True where nu_s never falls more than delta
+    below its value there afterwards; False before i0)}."""
+    nu_s = np.asarray(nu_s, float)
+    suffix_min = np.minimum.accumulate(nu_s[::-1])[::-1]
+    D = float(nu_s[i0] - suffix_min[i0]) if len(nu_s) > i0 else 0.0
+    delta = max(rules.nu_noise, rules.settle_frac * D)
+    ok = suffix_min >= nu_s - delta
+    ok[:i0] = False
+    return {"dilation": D, "delta": delta, "ok": ok}
+
+
+def _upward(f, i_start: int):
+    """Upward zero crossings of f (NaNs skipped) after i_start: (j, j_next, fraction) with
+    f[j] < 0 <= f[j_next], consecutive finite samples."""
+    for a, b, frac in _crossings(-np.asarray(f, float), i_start):
+        yield a, b, frac
+
+
+def _crossings(f, i_start: int):
+    """Downward zero crossings of f (NaNs skipped) after i_start: (j, j_next, fraction) with
+    f[j] > 0 >= f[j_next], consecutive finite samples."""
+    idx = np.flatnonzero(np.isfinite(f))
+    idx = idx[idx >= i_start]
+    for a, b in zip(idx[:-1], idx[1:]):
+        if f[a] > 0 >= f[b]:
+            yield a, b, f[a] / (f[a] - f[b])
+
+
+def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
+    """Steps 1-4 of the module docstring on a time-series table ``ts`` (columns t, eps_dot_zx,
+    eps_zx, eps_zz, tan_psi, nu; p_f0 optional). Returns a dict: regime, fails (1/0/NaN),
+    t_transient, t_early_end, t_onset, tan_psi_plus, tan_psi_early, dnu_early, p_f0_early,
+    dilation, t_fail, nu_fail, eps_zx_fail, t_trig, nu_trig, eps_zx_trig, t_creep_end."""
+    t = np.asarray(ts["t"], float)
+    n = len(t)
+    nan = np.nan
+    out = {"regime": "rest", "fails": nan, "t_transient": nan, "t_early_end": nan, "t_onset": nan,
+           "tan_psi_plus": nan, "tan_psi_early": nan, "dnu_early": nan, "p_f0_early": nan,
+           "deps_zx_early": nan, "dilation": nan, "t_fail": nan, "nu_fail": nan, "eps_zx_fail": nan,
+           "t_trig": nan, "nu_trig": nan, "eps_zx_trig": nan, "t_creep_end": nan}
+    if n < 3:
+        return out
+    t_tr = transient_time(meta, rules)
+    i0 = _index_at(t, t_tr)
+    i1 = max(i0 + 1, min(n - 1, int(np.searchsorted(t, t_tr + rules.early_s + 1e-12)) - 1))
+    if i1 >= n:
+        return out | {"t_transient": t_tr}
+    w = window_samples(t, rules.filter_s)
+    n_conf = window_samples(t, rules.confirm_s, minimum=1)
+    ezx = np.asarray(ts["eps_zx"], float)
+    ezz = np.asarray(ts["eps_zz"], float)
+    nu = np.asarray(ts["nu"], float)
+    pf = np.asarray(ts["p_f0"], float) if "p_f0" in ts else None
+    out |= {"t_transient": t_tr, "t_early_end": float(t[i1])}
+    out |= creep_regime(t, ezx, ezz, nu, pf, i0, i1, rules)
+
+    g = np.abs(np.asarray(ts["eps_dot_zx"], float))
+    gm = running_median(g, w)
+    g_early = float(np.nanmedian(g[i0: i1 + 1]))
+    moving = g >= rules.rest_ratio * g_early if g_early > 0 else np.zeros(n, bool)
+    f = running_median(np.where(moving, np.asarray(ts["tan_psi"], float), np.nan), w)
+    fe = f[i0: i1 + 1]
+    if np.any(np.isfinite(fe)):
+        out["tan_psi_plus"] = float(np.nanmax(fe))
+    nu_s = running_median(nu, w)
+
+    if out["regime"] != "dense":
+        if out["regime"] != "rest":
+            out["fails"] = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
+        out["t_creep_end"] = float(t[-1])
+        return out
+
+    on = np.flatnonzero(np.nan_to_num(f[i0:], nan=-np.inf) > rules.tan_psi_noise)
+    i_on = i0 + int(on[0]) if len(on) else i0
+    out["t_onset"] = float(t[i_on])
+    st = settled(nu_s, i0, rules)
+    out["dilation"] = st["dilation"]
+    if st["dilation"] <= rules.nu_noise:     # "dense" by its early dilatancy, but nu does not drop
+        out["fails"] = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
+        out["t_creep_end"] = float(t[-1])
+        return out
+
+    def accepted(a):      # settled there, and failing after it
+        return st["ok"][a] and fails_after(g, gm, a, i0, w, n_conf, rules, moving) == 1.0
+
+    if pf is not None:    # step 3
+        for a, b, frac in _upward(running_median(pf, w), i_on):
+            if accepted(a):
+                tf = float(t[a] + (t[b] - t[a]) * frac)
+                out |= {"t_fail": tf, "nu_fail": float(np.interp(tf, t, nu)),
+                        "eps_zx_fail": float(np.interp(tf, t, ezx))}
+                break
+    for a, b, frac in _crossings(f, i_on):    # step 4
+        if accepted(a):
+            tc = float(t[a] + (t[b] - t[a]) * frac)
+            out |= {"t_trig": tc, "nu_trig": float(np.interp(tc, t, nu)),
+                    "eps_zx_trig": float(np.interp(tc, t, ezx))}
+            break
+    i_dec = _index_at(t, out["t_trig"]) if np.isfinite(out["t_trig"]) else (
+        _index_at(t, out["t_fail"]) if np.isfinite(out["t_fail"]) else None)
+    if i_dec is None:     # no failure found: does the bed go on moving (undecided) or stop?
+        f_end = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
+        out["fails"] = 0.0 if f_end == 0.0 else np.nan
+        out["t_creep_end"] = float(t[-1])
+        return out
+    out["fails"] = 1.0
+    out["t_creep_end"] = out["t_trig"] if np.isfinite(out["t_trig"]) else out["t_fail"]
+    return out

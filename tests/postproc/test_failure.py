@@ -1,0 +1,152 @@
+"""postproc.failure: regime, trigger (t_trig) and failure (t_fail) on records built to defeat
+the obvious mistakes: a tilt transient with the wrong sign, noisy creep whose filtered
+dilatancy crosses zero, slip-arrest-slip, slow acceleration, arrests, loose beds with a
+brief dilation. Time series are built directly (the columns of observables.time_series):
+eps_dot_zz = -tan psi x eps_dot_zx, nu = nu_0 exp(eps_zz) (mass conservation), p_f(0)
+proportional to eps_dot_zz (Darcy, Eq. 23) plus noise. Sampling 1 ms, as the runs."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from postproc import failure, observables as ob
+
+DT = 1e-3
+RULES = failure.RULES.with_(transient_s=0.02)
+
+
+def record(t, gd, tan_psi, nu0=0.62, K=2000.0, pf_noise=0.0, seed=0, psi_noise=0.0):
+    """Time-series table from a shear rate gd(t) (1/s) and dilatancy tan_psi(t); p_f(0) =
+    K eps_dot_zz (Pa; K > 0: suction while dilating) + noise. ``psi_noise`` is added to the
+    tan_psi column only: the noise of a ratio of top-slice velocities, not a change of volume
+    (nu, eps_zz and p_f(0) follow the clean tan_psi)."""
+    rng = np.random.default_rng(seed)
+    ezz_dot = -np.asarray(tan_psi) * gd
+    ezz = ob.cumulative(t, ezz_dot)
+    return pd.DataFrame({"t": t, "eps_dot_zx": gd, "eps_dot_zz": ezz_dot, "eps_zx": ob.cumulative(t, gd),
+                         "eps_zz": ezz, "tan_psi": tan_psi + psi_noise * rng.normal(size=len(t)),
+                         "nu": nu0 * np.exp(ezz),
+                         "p_f0": K * ezz_dot + pf_noise * rng.normal(size=len(t))})
+
+
+def test_transient_from_run_json():
+    """One round trip of sound over the fluid height: H_f = 31 d = 0.0214 m, c = 3 m/s ->
+    c_s = 1.732 m/s, 2 H_f / c_s = 24.7 ms; without lattice numbers the default."""
+    meta = {"z_base": 0.0, "derived": {"z_top_fluid": 0.0214, "dx": 6.9e-5, "dt_LBM": 2.3e-5}}
+    assert failure.transient_time(meta) == pytest.approx(2 * 0.0214 / (3.0 / np.sqrt(3)), rel=1e-9)
+    assert failure.transient_time({}) == failure.RULES.transient_default_s
+    assert failure.transient_time(meta, RULES) == 0.02
+
+
+def test_noisy_creep_crossings_are_not_the_trigger():
+    """A dense bed creeps for 0.6 s with tan psi = 0.05 + white noise 0.1 (the 6 d 0.62 bed's
+    creep: +0.05 with zero crossings of the filtered value), dilation ends at 0.6 s (tan psi
+    then 0 + noise), the suction is released at 0.62 s and the bed accelerates. The filtered
+    tan psi crosses zero many times during the creep; t_trig must not be one of those: it is
+    the first crossing once the bed has settled, i.e. within the settling band delta = 0.15 of
+    the total dilation, which in this linear creep is its last 15 % (0.51-0.6 s), or within
+    the 9-sample filter after 0.6 s; t_fail at the release of the suction (0.62 s, within
+    10 ms: the p_f(0) noise is 2 Pa on a 100 Pa ramp over 20 ms)."""
+    t = np.arange(0, 1.0, DT)
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        psi = np.where(t < 0.6, 0.05, 0.0)
+        gd = np.where(t < 0.62, 1.0, 1.0 + 20 * (t - 0.62))
+        ts = record(t, gd, psi, seed=seed, psi_noise=0.1)
+        ts["p_f0"] = np.where(t < 0.6, -100.0, np.where(t < 0.62, -100 + 5000 * (t - 0.6), 20.0)) \
+            + 2.0 * rng.normal(size=len(t))
+        f = ob.running_median(np.where(t > 0.02, ts["tan_psi"], np.nan), 9)
+        assert np.sum((f[20:500] > 0) & (f[21:501] <= 0)) >= 1       # the creep's noise crossings exist
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "dense" and r["fails"] == 1.0, r
+        assert 0.5 < r["t_trig"] < 0.61, r
+        assert abs(r["t_fail"] - 0.62) < 0.01, r
+        assert r["eps_zx_trig"] == pytest.approx(np.interp(r["t_trig"], t, ts["eps_zx"]))
+
+
+def test_slip_arrest_slip_then_failure():
+    """Slip (dilating) to 0.1 s, rest 0.1-0.3 s at 1e-4 of the slip rate (tan psi noise of
+    +-20, the suction relaxing to -0.2 Pa, whose noise crosses zero), a second dilating slip
+    0.3-0.6 s, then failure: constant volume, the suction released at 0.6 s, acceleration. The
+    rest's crossings of psi and p_f(0) are not the trigger nor the failure (more dilation
+    follows); t_trig ~ 0.6 s, t_fail ~ 0.6 s."""
+    t = np.arange(0, 1.0, DT)
+    for seed in range(10):
+        rng = np.random.default_rng(50 + seed)
+        rest = (t >= 0.1) & (t < 0.3)
+        gd = np.where(rest, 1e-4, np.where(t < 0.6, 1.0, 1.0 + 10 * (t - 0.6)))
+        psi = np.where(rest, 0.0, np.where(t < 0.6, 0.08, -0.01))
+        ts = record(t, gd, psi, seed=seed, psi_noise=0.02)
+        ts["tan_psi"] += np.where(rest, 20 * rng.normal(size=len(t)), 0.0)
+        pf = np.where(t < 0.1, -150.0, np.where(rest, -0.2 - 150 * np.exp(-(t - 0.1) / 0.02),
+                                                np.where(t < 0.6, -150.0, 10.0)))
+        ts["p_f0"] = pf + 0.5 * rng.normal(size=len(t))
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "dense" and r["fails"] == 1.0, r
+        assert 0.59 < r["t_trig"] < 0.61, r
+        assert 0.59 < r["t_fail"] < 0.61, r
+
+
+def test_slow_acceleration_is_a_failure():
+    """After the dilation ends (0.4 s) the shear rate grows only by 5 % per 0.1 s: still a
+    failure (no stop, ends faster than it crept), not undecided or an arrest; a shear rate
+    that decays to 1e-3 of the creep rate instead is an arrest with no trigger."""
+    t = np.arange(0, 1.0, DT)
+    rng = np.random.default_rng(7)
+    psi = 0.1 * np.sin(np.pi * t / 0.4) * (t < 0.48)
+    for gd_after, fails in ((lambda s: 1.0 + 0.5 * s, 1.0), (lambda s: 1e-3 + np.exp(-s / 0.01), 0.0)):
+        gd = np.where(t < 0.4, 1.0, gd_after(t - 0.4))
+        ts = record(t, gd, psi, K=1000.0, pf_noise=0.5, psi_noise=0.01)
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "dense" and r["fails"] == fails, r
+        if fails:
+            assert abs(r["t_trig"] - 0.4) < 0.006 and abs(r["t_fail"] - 0.4) < 0.006, r
+        else:
+            assert np.isnan(r["t_trig"]) and np.isnan(r["t_fail"]), r
+
+
+def test_dense_bed_that_arrests_has_no_trigger():
+    """synthetic.creep_history(outcome='arrest'): the dilatant slip stops at t_trig; psi
+    crosses zero as it stops, but the bed does not fail: fails 0, t_trig NaN."""
+    from postproc import synthetic
+    t = np.arange(0, 0.6, DT)
+    gd, ezz, psi, tt = synthetic.creep_history(t, 0.62, gdot_creep=2.0, outcome="arrest")
+    r = failure.analyse_failure(record(t, gd, psi), rules=RULES)
+    assert r["regime"] == "dense" and r["fails"] == 0.0 and np.isnan(r["t_trig"]), r
+    gd, ezz, psi, tt = synthetic.creep_history(t, 0.62, gdot_creep=2.0, outcome="fail")
+    r = failure.analyse_failure(record(t, gd, psi), rules=RULES)
+    assert r["fails"] == 1.0 and abs(r["t_trig"] - tt) < 0.006 and abs(r["t_fail"] - tt) < 0.003, (r, tt)
+
+
+def test_loose_bed_with_a_brief_dilation_is_loose():
+    """A loose bed contracts (tan psi = 2 (0.57 - 0.585) = -0.03, p_f(0) > 0) after a dilation
+    pulse of +0.3 in the first 15 ms (inside the tilt transient), with tan psi noise of 0.05:
+    loose, failing, no trigger. The old rule ('dilating' = a filtered tan psi peak above 5e-3)
+    called it dense; a window that includes the transient calls it dense too."""
+    from postproc import synthetic
+    t = np.arange(0, 0.4, DT)
+    for seed in range(5):
+        gd, ezz, psi, _ = synthetic.creep_history(t, 0.57, gdot_creep=1.0, brief_dilation=0.3)
+        ts = record(t, gd, psi, nu0=0.57, psi_noise=0.05, seed=seed)
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "loose" and r["fails"] == 1.0 and np.isnan(r["t_trig"]), r
+        assert r["tan_psi_early"] < -0.01 and r["p_f0_early"] > 0 and r["dnu_early"] > 0, r
+        assert np.nanmax(ob.running_median(ts["tan_psi"], 9)) > 5e-3    # what fooled the old rule
+        r0 = failure.analyse_failure(ts, rules=RULES.with_(transient_s=0.0, early_s=0.015))
+        assert r0["regime"] == "dense", r0
+
+
+def test_rest_and_neutral():
+    """A bed that does not move (Delta eps_zx 1e-6 over the early window) is at rest; one that
+    shears at constant volume (tan psi noise 0.05 around 0) is neutral."""
+    t = np.arange(0, 0.3, DT)
+    rng = np.random.default_rng(3)
+    r = failure.analyse_failure(record(t, np.full(len(t), 2e-5), 0.1, psi_noise=1.0), rules=RULES)
+    assert r["regime"] == "rest", r
+    r = failure.analyse_failure(record(t, np.ones(len(t)), 0.0, K=0.0, psi_noise=0.05), rules=RULES)
+    assert r["regime"] == "neutral", r
+
+
+def test_window_samples():
+    assert failure.window_samples(np.arange(0, 1, 1e-3), 0.009) == 9
+    assert failure.window_samples(np.arange(0, 1, 2e-3), 0.009) == 5
+    assert failure.window_samples(np.arange(0, 1, 1e-2), 0.009) == 3
