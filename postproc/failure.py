@@ -16,13 +16,13 @@ Windows
   c_s = (dx / dt_LBM) / sqrt(3) from run.json's ``derived`` block, at least
   ``transient_min_s``; ``transient_s`` when given; ``transient_default_s`` for a record
   without those numbers.
-* **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime
-  and gives the peak dilatancy tan psi+ (the peak at the start of the creep, not over
-  the record: a dense bed's dilatancy decays to zero at the trigger, and post-failure
-  noise must not set it).
+* **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime.
 * **Creep window** ``[t_transient, t_creep_end]`` with t_creep_end = t_trig (else t_fail)
   for a bed that fails, the end of the record otherwise: the creep averages (<R>,
-  Figs. 11, 12, 15, 16) use it.
+  Figs. 11, 12, 15, 16) use it, and the peak dilatancy tan psi+ is the largest filtered
+  tan psi over its moving samples (the peak of the creep, before the trigger: not over
+  the record, whose post-failure noise and rests must not set it). For loose, neutral
+  and resting beds tan psi+ is taken over the early window.
 
 Filtering
 ---------
@@ -265,10 +265,17 @@ def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
     g_early = float(np.nanmedian(g[i0: i1 + 1]))
     moving = g >= rules.rest_ratio * g_early if g_early > 0 else np.zeros(n, bool)
     f = running_median(np.where(moving, np.asarray(ts["tan_psi"], float), np.nan), w)
-    fe = f[i0: i1 + 1]
+    nu_s = running_median(nu, w)
+    out = _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules)
+    i_end = _index_at(t, out["t_creep_end"]) if out["regime"] == "dense" else i1
+    fe = f[i0: i_end + 1]
     if np.any(np.isfinite(fe)):
         out["tan_psi_plus"] = float(np.nanmax(fe))
-    nu_s = running_median(nu, w)
+    return out
+
+
+def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules):
+    """Steps 2-4 of analyse_failure, after the regime (step 1)."""
 
     if out["regime"] != "dense":
         if out["regime"] != "rest":

@@ -203,18 +203,27 @@ def fit_tc_eps(t, eps_zz, sigma=None) -> FitResult:
 
 
 def fit_mu_star_theta(theta_deg, mu_star, theta_r_deg=None, sigma=None) -> FitResult:
-    """Eq. 41: mu*(theta) = mu*(theta_r) + s (tan theta - tan theta_r).
-    theta_r_deg given (dry tilting test, preferred): fits s and mu_star_r.
-    theta_r_deg None: assumes mu*(theta_r) = tan theta_r (the repose condition) and
-    fits s and theta_r (reported in degrees, 'theta_r_deg', error propagated)."""
+    """Eq. 41: mu*(theta) = mu*(theta_r) + s (tan theta - tan theta_r), with the repose
+    condition mu*(theta_r) = tan theta_r (at the angle of repose the material holds the slope
+    without suction).
+    theta_r_deg given (the material's stop angle, dry tilting test): mu*(theta_r) is fixed
+    and only s is fitted (a line through (tan theta_r, tan theta_r)).
+    theta_r_deg None: s and theta_r are fitted (theta_r reported in degrees, 'theta_r_deg',
+    error propagated). Both carry extra 'mu_star_r' (= tan theta_r) and 'theta_r_deg'."""
     T = np.tan(np.deg2rad(np.asarray(theta_deg, float)))
+    m = np.asarray(mu_star, float)
     if theta_r_deg is not None:
-        lin = fit_linear(T - np.tan(np.deg2rad(theta_r_deg)), mu_star, sigma)
-        return FitResult(["s", "mu_star_r"], lin.values, lin.cov, lin.rss, lin.dof)
-    lin = fit_linear(T, mu_star, sigma)   # slope s, intercept (1 - s) T_r
+        Tr = float(np.tan(np.deg2rad(theta_r_deg)))
+        x = T - Tr
+        s0 = float(np.sum(x * (m - Tr)) / np.sum(x * x))
+        res = fit_curve(lambda v, s: Tr + s * (v - Tr), T, m, [s0], sigma, ["s"])
+        res.extra["mu_star_r"] = (Tr, 0.0)
+        res.extra["theta_r_deg"] = (float(theta_r_deg), 0.0)
+        return res
+    lin = fit_linear(T, m, sigma)   # slope s, intercept (1 - s) T_r
     s0 = lin.values[0]
     Tr0 = lin.values[1] / (1 - s0) if s0 != 1 else 0.5
-    res = fit_curve(lambda x, s, Tr: Tr + s * (x - Tr), T, mu_star, [s0, Tr0], sigma,
+    res = fit_curve(lambda x, s, Tr: Tr + s * (x - Tr), T, m, [s0, Tr0], sigma,
                     ["s", "tan_theta_r"])
     Tr, eTr = res["tan_theta_r"], res.err("tan_theta_r")
     th = np.degrees(np.arctan(Tr))

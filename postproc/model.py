@@ -158,14 +158,10 @@ def R_theta(theta_deg, mu_star_r, s, theta_r_deg, a, b, nu0, nu_star):
                                             + a * b * (np.asarray(nu0, float) - nu_star))
 
 
-def R_theta_linear(theta_deg, mu_star_r, s, theta_r_deg, a, b, nu0, nu_star):
-    """Linear approximation of Eq. 42 in tan(theta): first-order Taylor expansion
-    about tan(theta_r). With M = mu*(theta_r) + a b (nu_0 - nu*), T = tan theta:
-    R ~ T_r / M + (M - s T_r) / M^2 (T - T_r)."""
-    T = np.tan(np.deg2rad(theta_deg))
-    Tr = np.tan(np.deg2rad(theta_r_deg))
-    M = mu_star_r + a * b * (np.asarray(nu0, float) - nu_star)
-    return Tr / M + (M - s * Tr) / M ** 2 * (T - Tr)
+def R_theta_linear(theta_deg, theta_r_deg):
+    """The linear approximation of Fig. 21: <R> = tan theta / tan theta_r (Eq. 42 with s = 0
+    and the dilatancy term dropped: mu* stays at its repose value tan theta_r)."""
+    return np.tan(np.deg2rad(np.asarray(theta_deg, float))) / np.tan(np.deg2rad(theta_r_deg))
 
 
 def creep_time_weakening(nu0, nu_end, theta_deg, mu_star, ab, nu_star, H_s, d, eta, rho_s, rho_f,

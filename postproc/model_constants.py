@@ -2,19 +2,25 @@
 the sequence of fits, used by the workflow's model_fit rule (report constants) and by the
 figures that draw the model (postproc/figures/_runtable.model_fits). Fits: postproc.fits.
 
-Input table, one row per run: nu_0, theta_deg, dilating (bool: the run has a trigger),
-tan_psi_plus (peak dilatancy), R_mean (creep average of R, Eq. 26), eps_zx_trig.
+Input table, one row per run (postproc.run_summary.summary): nu_0, theta_deg, regime
+('dense', 'loose', 'neutral', 'rest': postproc.failure), fails (1/0/NaN), tan_psi_plus
+(peak dilatancy at the start of the creep), R_mean (creep average of R, Eq. 26),
+eps_zx_trig (strain at the trigger).
 
-  a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), the dilating runs of every angle
+  a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), the dense runs of every angle
                (tan psi+ does not depend on theta in the model)
   mu_star_th<theta>, ab   Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over
-               every angle with one mu* per angle and a common slope ab (fits.fit_R_lines)
-  s, mu_star_r, theta_r_deg   Eq. 41 over the angles; theta_r is the mean of the measured
-               values when given (dry tilting test), else fitted with mu*(theta_r) = tan theta_r;
-  theta_r_fit_deg  always that fit (the check of Eq. 41 against the measured angle)
-  eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dilating runs
-  nu_transition  (with theta_main) loose/dense transition: midway between the densest
-               non-dilating and the loosest dilating bed at theta_main (err = half the gap)
+               every angle with one mu* per angle and a common slope ab (fits.fit_R_lines),
+               dense runs with <R>
+  s, mu_star_r, theta_r_deg   Eq. 41 over the angles with mu*(theta_r) = tan theta_r; theta_r
+               given (the material's stop angle, dry tilting tests: mean when several) -> only
+               s fitted; else s and theta_r fitted
+  theta_r_fit_deg  always the fit of s and theta_r (the check of Eq. 41 against the measured angle)
+  eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dense runs that
+               fail with a trigger (arrested and undecided runs are left out)
+  nu_transition  (with theta_main) loose/dense transition from the regimes at theta_main:
+               midway between the densest loose (or neutral) and the loosest dense bed
+               (err = half the gap); neutral beds between them give their mean
 
 Every constant is {value, err, n, method, note}; value None where the runs cannot support
 it (the note says why), err None where the fit has no degree of freedom left.
@@ -43,7 +49,8 @@ def _fit(tab, rep, theta_main):
                    "err": None if err is None or not np.isfinite(err) else float(err),
                    "n": int(n), "method": method, "note": note}
 
-    dil = tab[tab["dilating"].astype(bool) & np.isfinite(tab["tan_psi_plus"].astype(float))]
+    dil = tab[(tab["regime"] == "dense") & np.isfinite(tab["tan_psi_plus"].astype(float))]
+    fail = tab[(tab["regime"] == "dense") & (tab["fails"].astype(float) == 1.0)]
 
     # a, nu* (Eq. 13)
     if dil["nu_0"].nunique() >= 2:
@@ -55,7 +62,7 @@ def _fit(tab, rep, theta_main):
     else:
         for k in ("a", "nu_star"):
             const(k, n=len(dil), method="Eq. 13 fit",
-                  note=f"needs dilating runs at >= 2 packing fractions (has {len(dil)} runs)")
+                  note=f"needs dense runs at >= 2 packing fractions (has {len(dil)} runs)")
 
     # mu*(theta) per angle and the common slope ab (Eq. 28), needs nu*
     mu = {}
@@ -63,7 +70,7 @@ def _fit(tab, rep, theta_main):
     rs = dil[np.isfinite(dil["R_mean"].astype(float)) & (dil["R_mean"] > 0)]
     angles = sorted({float(t) for t in tab["theta_deg"]})
     f = None
-    why = "needs nu* and dilating runs with <R>"
+    why = "needs nu* and dense runs with <R>"
     if nu_star is not None and len(rs):
         try:
             f = fits.fit_R_lines(rs["theta_deg"], rs["nu_0"], np.tan(np.deg2rad(rs["theta_deg"])) / rs["R_mean"],
@@ -85,54 +92,60 @@ def _fit(tab, rep, theta_main):
     for th in angles:
         if th not in mu:
             const(f"mu_star_th{th:g}", n=0, method="Eq. 28 fit (common slope ab)",
-                  note="no dilating run with <R> at this angle" if f is not None else why)
+                  note="no dense run with <R> at this angle" if f is not None else why)
 
     # theta_r, s (Eq. 41)
     theta_r = float(np.mean(rep)) if rep else None
     if rep:
         const("theta_r_deg", theta_r, float(np.std(rep, ddof=1) / np.sqrt(len(rep))) if len(rep) > 1 else None,
-              len(rep), "dry tilting test (repose.py), mean over beds")
+              len(rep), "stop angle of the dry tilting tests (repose.py), mean over beds")
     ths = sorted(mu)
-    if len(ths) >= 2:
+    if len(ths) >= (1 if rep else 2):      # theta_r given: one free parameter (s)
         f = fits.fit_mu_star_theta(ths, [mu[t] for t in ths], theta_r)
         ok = f.dof > 0
         const("s", f["s"], f.err("s") if ok else None, len(ths), "Eq. 41 fit",
               "" if ok else "exact (no dof): no error")
-        const("mu_star_r", f["mu_star_r"], f.err("mu_star_r") if ok else None, len(ths), "Eq. 41 fit")
+        const("mu_star_r", f["mu_star_r"], (f.err("mu_star_r") if ok else None) if not rep else None, len(ths),
+              "tan theta_r (repose condition)" if rep else "Eq. 41 fit, = tan theta_r")
         if not rep:
             const("theta_r_deg", f["theta_r_deg"], f.err("theta_r_deg") if ok else None, len(ths),
                   "Eq. 41 fit with mu*(theta_r) = tan theta_r")
-        ff = f if not rep else fits.fit_mu_star_theta(ths, [mu[t] for t in ths], None)
+    if len(ths) >= 2:
+        ff = fits.fit_mu_star_theta(ths, [mu[t] for t in ths], None)
         okf = ff.dof > 0
         const("theta_r_fit_deg", ff["theta_r_deg"], ff.err("theta_r_deg") if okf else None, len(ths),
               "Eq. 41 fit with mu*(theta_r) = tan theta_r", "" if okf else "exact (no dof): no error")
     else:
         note = f"needs mu* (Eq. 28) at >= 2 angles (has {len(ths)})"
-        const("s", n=len(ths), method="Eq. 41 fit", note=note)
-        const("mu_star_r", n=len(ths), method="Eq. 41 fit", note=note)
+        const("theta_r_fit_deg", n=len(ths), method="Eq. 41 fit", note=note)
+        if "s" not in C:
+            const("s", n=len(ths), method="Eq. 41 fit", note=note if not rep else "needs mu* (Eq. 28) at one angle")
+            const("mu_star_r", n=len(ths), method="Eq. 41 fit", note=note)
         if not rep:
             const("theta_r_deg", n=len(ths), method="Eq. 41 fit", note=note + "; or enable repose")
-        const("theta_r_fit_deg", n=len(ths), method="Eq. 41 fit", note=note)
 
     # mean failure strain
-    e = dil["eps_zx_trig"].astype(float)
+    e = fail["eps_zx_trig"].astype(float)
     e = e[np.isfinite(e)]
     if len(e):
         const("eps_zx_trig_mean", float(e.mean()), float(e.std(ddof=1) / np.sqrt(len(e))) if len(e) > 1 else None,
-              len(e), "mean over dilating runs (all angles)")
+              len(e), "mean over dense runs that fail (all angles)")
     else:
-        const("eps_zx_trig_mean", method="mean over dilating runs", note="no dilating run with a trigger")
+        const("eps_zx_trig_mean", method="mean over dense runs that fail", note="no dense run fails with a trigger")
 
-    # loose/dense transition packing fraction
+    # loose/dense transition packing fraction, from the regimes at theta_main
     if theta_main is not None:
-        main = tab[np.abs(tab["theta_deg"] - theta_main) < 1e-6]
-        lo = [float(v) for v, d in zip(main["nu_0"], main["dilating"]) if not d]
-        hi = [float(v) for v, d in zip(main["nu_0"], main["dilating"]) if d]
+        main = tab[np.abs(tab["theta_deg"].astype(float) - theta_main) < 1e-6]
+        reg = dict(zip(main["nu_0"].astype(float), main["regime"]))
+        lo = [v for v, r in reg.items() if r == "loose"]
+        hi = [v for v, r in reg.items() if r == "dense"]
+        mid = [v for v, r in reg.items() if r == "neutral" and (not lo or v > max(lo)) and (not hi or v < min(hi))]
         if lo and hi and max(lo) < min(hi):
-            const("nu_transition", 0.5 * (max(lo) + min(hi)), 0.5 * (min(hi) - max(lo)), len(main),
-                  "midway between densest non-dilating and loosest dilating bed")
+            v = float(np.mean(mid)) if mid else 0.5 * (max(lo) + min(hi))
+            const("nu_transition", v, 0.5 * (min(hi) - max(lo)), len(main),
+                  "regimes at theta_main: between the densest loose and the loosest dense bed")
         else:
-            const("nu_transition", n=len(main), method="bracket",
-                  note="needs both loose (no trigger) and dense (trigger) beds, separated in nu_0"
-                  if not (lo and hi) else "dilating and non-dilating beds overlap in nu_0")
+            const("nu_transition", n=len(main), method="regimes at theta_main",
+                  note="needs both loose and dense beds at theta_main" if not (lo and hi)
+                  else "loose and dense beds overlap in nu_0")
     return C

@@ -10,13 +10,17 @@ Conventions
       eps_zx, eps_zz = time integrals (trapezoid) of the rates (Eqs. 3-4)
       tan psi = -eps_dot_zz / eps_dot_zx       (Eq. 5; > 0 for dilation)
   v(top) is the volume-averaged velocity of the top slice of the bed, the slab
-  [H_s - Dz, H_s] with Dz = 4 d. The paper divides by H_s; by default we divide by
-  h_top, the volume-weighted mean height of the solid in that slice
-  (``height='centroid'``), which makes the estimate exact for an affine field
-  v_x = gamma_dot h; ``height='H_s'`` gives the paper's literal form (smaller by
-  ~Dz/(2 H_s) ~ 8 % for an affine field). tan psi is independent of that choice.
-* Angles (theta_c, theta_sigma) are in degrees, from the +x axis (downslope) towards
-  +z, in [0, 180).
+  [H_s - Dz, H_s] with Dz = 4 d. By default we divide by H_s, as the paper (Eq. 1,
+  ``height='H_s'``); ``height='centroid'`` divides by h_top, the volume-weighted mean
+  height of the solid in that slice, which is exact for an affine field v_x = gamma_dot h
+  (larger rates by ~Dz/(2 H_s) ~ 8 %). tan psi is independent of that choice.
+* Angles (theta_c, theta_sigma) are in degrees in [0, 180), measured from the +x axis
+  (downslope) towards -z (into the bed), the paper's convention: in a bed sheared
+  downslope (v_x growing with z) the compression axis, along which contacts and the
+  major principal stress align, points downslope and down, at ~45 deg, not at the
+  135 deg an angle counted towards +z gives.
+* Friction mu = -sigma_xz / sigma_zz (compression positive: a bed loaded downslope has
+  sigma_xz < 0, and mu = tan theta for a static dry bed).
 """
 from __future__ import annotations
 
@@ -31,7 +35,7 @@ from .slices import (fluid_at_height, fluid_slice_average, slice_averages,
 __all__ = [
     "geometry", "mobile", "profiles", "top_slice", "cumulative", "dilatancy",
     "strain_rates", "centre_of_mass_velocity", "global_packing_fraction",
-    "running_median", "trigger_time", "values_at", "time_series",
+    "running_median", "values_at", "time_series",
     "inertial_number", "mean_grain_mass", "coordination_number", "fabric_xz",
     "fabric_series", "granular_stress", "principal_direction_xz", "stress_series",
     "fluid_profiles", "pf_base",
@@ -108,11 +112,11 @@ def dilatancy(eps_dot_zx, eps_dot_zz, min_rate: float = 0.0) -> np.ndarray:
         return np.where(np.abs(a) > min_rate, -b / a, np.nan)
 
 
-def strain_rates(grains: pd.DataFrame, meta: dict, height: str = "centroid",
+def strain_rates(grains: pd.DataFrame, meta: dict, height: str = "H_s",
                  thickness: float | None = None, min_rate: float = 0.0) -> pd.DataFrame:
     """Eqs. 1-5 per grain sample: t, z_top, vx_top, vz_top, eps_dot_zx, eps_dot_zz
-    (1/s), eps_zx, eps_zz (-), tan_psi (-). ``height``: 'centroid' (default) or
-    'H_s' (see module docstring)."""
+    (1/s), eps_zx, eps_zz (-), tan_psi (-). ``height``: 'H_s' (default, Eq. 1) or
+    'centroid' (see module docstring)."""
     ts = top_slice(grains, meta, thickness)
     H = ts["z_top"].to_numpy(float) if height == "centroid" else float(meta["H_s"])
     if height not in ("centroid", "H_s"):
@@ -188,129 +192,6 @@ def running_median(x, window: int) -> np.ndarray:
     return out
 
 
-def trigger_time(t, tan_psi, window: int = 9, onset: float | None = None,
-                 persist: int = 5, min_peak: float = 5e-3, shear_rate=None,
-                 flow_ratio: float = 0.5, rest_ratio: float = 1e-3,
-                 arrest_ratio: float = 0.1) -> dict[str, float]:
-    """Trigger time of a dense bed: first return of tan psi to zero after the creep
-    phase has begun (SPEC 6). Instantaneous series, with this noise filter:
-
-    1. tan psi is smoothed by a centred running median over ``window`` samples (9
-       samples = 9 ms at the default 1 ms sampling); a median rejects the spikes
-       that the ratio -eps_dot_zz/eps_dot_zx produces when eps_dot_zx is small.
-    2. The creep phase begins at the first sample where the filtered value reaches
-       ``onset`` (default: half of its maximum). If the maximum is below
-       ``min_peak`` (default 5e-3, i.e. psi ~ 0.3 deg: far above the noise of tan psi
-       in a flowing bed, far below the peak dilatancy of a dense bed) the bed never
-       dilates and there is no trigger (NaN; loose beds).
-    3. t_trig is the first downward crossing of 0 after that, located by linear
-       interpolation between the two bracketing samples, such that the filtered
-       value then stays below ``onset`` for ``persist`` samples (a crossing followed
-       by a return into the creep regime is noise, not the trigger).
-
-    4. (with ``shear_rate``, eps_dot_zx at the same samples) whether the bed fails there or
-       arrests: psi also returns to zero when a dilatant slip stops (its rates fall to zero
-       and their ratio to noise). 'flows_after' = 1.0 when the median shear rate over
-       ``window`` samples starting half a window after t_trig (t_trig, from a running
-       median of that width, may lead the true return by up to half of it) is at least
-       ``flow_ratio`` times the median over the creep phase (onset to t_trig): a failure
-       keeps or gains the shear rate it crept at; an arrest loses orders of magnitude (and
-       a crossing found in the noise of psi after an arrest is judged against the slip
-       before it). 0.0 when it is not, NaN without a trigger or shear rate (or too few
-       samples after t_trig).
-
-    5. (with ``shear_rate``) a dense bed can creep in slips that stop and restart (the 6 d
-       0.62 bed at 26 deg, eta/10: psi crosses zero at 0.38 s, the bed runs on, nearly stops
-       at 0.56-0.58 s, creeps again and fails at 1.16 s). A crossing is the trigger only if
-       the bed flows after it (step 4) and does not stop later in the record: the running
-       median of |eps_dot_zx| over ``window`` samples never falls below ``arrest_ratio``
-       times the creep-phase median (default 0.1: that near-stop is 0.03-0.05 of its creep
-       median, rests between slips 1e-5..1e-3, the slowest creep samples ~0.5). Otherwise
-       the search goes on to the next crossing; a later crossing is judged (steps 4 and 5)
-       against the creep phase before the first crossing, not against the rests since (the
-       noise crossings of a bed at rest would otherwise "flow" against their own rest).
-       When no crossing passes, the first one is returned (flows_after 0: an arrest, at
-       once or later in the record; NaN: undecided). On a record that
-       ends while the bed moves, flows_after 1 means "flowing from t_trig to the end of the
-       record": a later stop would move the trigger.
-
-    With ``shear_rate``, the maximum of step 2 and the onset are taken over the samples where
-    the bed moves, |eps_dot_zx| >= ``rest_ratio`` times its largest value in the run: at rest
-    (a dense bed between two slips) tan psi is the ratio of two rates at the noise level and
-    its filtered value can exceed a creep's dilatancy many times (measured: 6 against a creep
-    peak of 0.75, at rates 1e-5 of the slips', thick dense bed at 26 deg); the search for the
-    crossing (step 3) is not restricted.
-
-    Returns {'t_trig', 't_onset', 'tan_psi_max', 'flows_after'} (s, s, -, -); NaNs when not
-    found.
-    """
-    t = np.asarray(t, float)
-    f = running_median(tan_psi, window)
-    nan = {"t_trig": np.nan, "t_onset": np.nan, "tan_psi_max": np.nan, "flows_after": np.nan}
-    if not np.any(np.isfinite(f)):
-        return nan
-    fm = f
-    if shear_rate is not None:
-        g = np.abs(np.asarray(shear_rate, float))
-        if np.any(np.isfinite(g)):
-            fm = np.where(g >= rest_ratio * np.nanmax(g), f, np.nan)   # the bed moves
-    if not np.any(np.isfinite(fm)):
-        return nan
-    fmax = float(np.nanmax(fm))
-    if fmax <= max(min_peak, 0.0):
-        return nan | {"tan_psi_max": fmax}
-    thr = 0.5 * fmax if onset is None else float(onset)
-    above = np.flatnonzero(np.nan_to_num(fm, nan=-np.inf) >= thr)
-    if len(above) == 0:
-        return nan | {"tan_psi_max": fmax}
-    i0 = int(above[0])
-    first, gm, ref = None, None, None
-    for i in range(i0, len(f) - 1):
-        if f[i] > 0 and f[i + 1] <= 0:
-            after = f[i + 1: i + 1 + persist]
-            if np.all(np.nan_to_num(after, nan=-np.inf) < thr):
-                tc = t[i] + (t[i + 1] - t[i]) * f[i] / (f[i] - f[i + 1])
-                if first is None:
-                    i1 = i          # the creep phase, i0..i1, is the reference of steps 4, 5
-                res = {"t_trig": float(tc), "t_onset": float(t[i0]), "tan_psi_max": fmax,
-                       "flows_after": _flows_after(shear_rate, i0, i1, i, window, flow_ratio)}
-                if shear_rate is None:
-                    return res
-                if gm is None:      # step 5's running median and creep-phase reference, once
-                    gm, ref = running_median(g, window), np.nanmedian(g[i0: i1 + 1])
-                if res["flows_after"] == 1.0:
-                    if not _stops_later(gm, ref, i, window, arrest_ratio):
-                        return res      # step 5
-                    res["flows_after"] = 0.0        # it flowed on, but stopped later
-                first = res if first is None else first
-    return first if first is not None else nan | {"t_onset": float(t[i0]), "tan_psi_max": fmax}
-
-
-def _stops_later(gm, ref: float, i: int, window: int, arrest_ratio: float) -> bool:
-    """trigger_time step 5: whether the bed stops after the crossing at sample i: gm, the
-    running median of |shear rate| over ``window``, falls below arrest_ratio times ref (the
-    median of |shear rate| over the creep phase, up to the first crossing) from half a window
-    past the crossing to the end of the record."""
-    later = gm[i + 1 + window // 2:]
-    return bool(np.any(later[np.isfinite(later)] < arrest_ratio * ref))
-
-
-def _flows_after(shear_rate, i0: int, i1: int, i: int, window: int, flow_ratio: float) -> float:
-    """trigger_time step 4: 1.0 / 0.0 / NaN (see there); i0 = creep onset, i1 = end of the creep
-    phase (the first crossing: step 5's later crossings are judged against the creep before
-    it, not against the rests since), i = last sample before t_trig."""
-    if shear_rate is None:
-        return np.nan
-    g = np.asarray(shear_rate, float)
-    # the "after" window starts half a window past t_trig: t_trig comes from a running median
-    # of that width and can lead the true return of psi by up to half of it
-    a0 = i + 1 + window // 2
-    before, after = g[i0: i1 + 1], g[a0: a0 + window]
-    if len(after) < window or not np.any(np.isfinite(before)) or not np.any(np.isfinite(after)):
-        return np.nan
-    return float(np.nanmedian(after) >= flow_ratio * np.nanmedian(before))
-
-
 def values_at(t, series: dict[str, Any], t_star: float) -> dict[str, float]:
     """Linear interpolation of each series at t_star (e.g. nu_trig, eps_zx^trig)."""
     t = np.asarray(t, float)
@@ -354,13 +235,13 @@ def coordination_number(contacts: pd.DataFrame, grains: pd.DataFrame,
 
 
 def _major_direction_xz(A: np.ndarray) -> tuple[float, float, float]:
-    """Principal values (A1 >= A3) and major direction (deg from x, [0,180)) of the
-    symmetric part of a 2x2 xz tensor [[xx, xz], [zx, zz]]."""
+    """Principal values (A1 >= A3) and major direction of the symmetric part of a 2x2 xz
+    tensor [[xx, xz], [zx, zz]]: degrees in [0, 180) from +x towards -z (module docstring)."""
     S = 0.5 * (A + A.T)
     w, v = np.linalg.eigh(S)
     a1, a3 = w[1], w[0]
     vx, vz = v[0, 1], v[1, 1]
-    ang = np.degrees(np.arctan2(vz, vx)) % 180.0
+    ang = np.degrees(np.arctan2(-vz, vx)) % 180.0
     if np.isclose(ang, 180.0):
         ang = 0.0
     return float(a1), float(a3), float(ang)
@@ -370,7 +251,8 @@ def fabric_xz(nx, nz, ny=None) -> dict[str, float]:
     """Fabric tensor F_ab = <n_a n_b> (Eq. 38) restricted to the xz plane (the xz
     block of the 3D tensor; ny is not needed), principal values F1 >= F3,
     anisotropy a_c = 2 (F1 - F3) / (F1 + F3) (Eq. 39), major direction theta_c (deg
-    from +x). Returns dict F_xx, F_xz, F_zz, F1, F3, a_c, theta_c, n."""
+    from +x towards -z, the paper's convention). Returns dict F_xx, F_xz, F_zz, F1, F3, a_c,
+    theta_c, n."""
     nx = np.asarray(nx, float)
     nz = np.asarray(nz, float)
     F = np.array([[np.mean(nx * nx), np.mean(nx * nz)], [np.mean(nx * nz), np.mean(nz * nz)]])
@@ -406,8 +288,8 @@ def granular_stress(contacts: pd.DataFrame, volume: float) -> np.ndarray:
 
 
 def principal_direction_xz(S: np.ndarray) -> dict[str, float]:
-    """Principal values (s1 >= s3) and major direction theta (deg from +x, [0,180))
-    of the xz block of a 3x3 tensor (symmetric part)."""
+    """Principal values (s1 >= s3) and major direction theta (deg in [0, 180) from +x towards
+    -z, the paper's convention) of the xz block of a 3x3 tensor (symmetric part)."""
     A = np.array([[S[0, 0], S[0, 2]], [S[2, 0], S[2, 2]]])
     s1, s3, ang = _major_direction_xz(A)
     return {"s1": s1, "s3": s3, "theta": ang}
@@ -418,7 +300,9 @@ def stress_series(contacts: pd.DataFrame, grains: pd.DataFrame, meta: dict,
     """Granular stress for every contact sample, over force-carrying contacts that
     touch at least one mobile grain, control volume V = L_x L_y H_s by default
     (the bed; base contacts enter with their full branch vector). Returns t,
-    sigma_xx, sigma_zz, sigma_xz, sigma_zx (Pa), s1, s3 (Pa), theta_sigma (deg)."""
+    sigma_xx, sigma_zz, sigma_xz, sigma_zx (Pa), s1, s3 (Pa), theta_sigma (deg), mu
+    (= -sigma_xz / sigma_zz, sigma_xz = sum f_x l_z / V: the shear force carried across
+    planes parallel to the bed; module docstring)."""
     g = geometry(meta)
     V = g["area"] * g["H_s"] if volume is None else volume
     fixed = _fixed_ids(grains)
@@ -428,9 +312,10 @@ def stress_series(contacts: pd.DataFrame, grains: pd.DataFrame, meta: dict,
         keep = ~(np.isin(c["id1"].to_numpy(), fixed) & np.isin(c["id2"].to_numpy(), fixed))
         S = granular_stress(c[keep], V)
         p = principal_direction_xz(S)
-        rows.append((t, S[0, 0], S[2, 2], S[0, 2], S[2, 0], p["s1"], p["s3"], p["theta"]))
+        mu = -S[0, 2] / S[2, 2] if S[2, 2] != 0 else np.nan
+        rows.append((t, S[0, 0], S[2, 2], S[0, 2], S[2, 0], p["s1"], p["s3"], p["theta"], mu))
     return pd.DataFrame(rows, columns=["t", "sigma_xx", "sigma_zz", "sigma_xz", "sigma_zx",
-                                       "s1", "s3", "theta_sigma"])
+                                       "s1", "s3", "theta_sigma", "mu"])
 
 
 def fluid_profiles(fluid: pd.DataFrame, meta: dict, thickness: float | None = None,
@@ -459,7 +344,7 @@ def pf_base(fluid: pd.DataFrame, meta: dict, half_width: float | None = None) ->
 
 
 def time_series(grains: pd.DataFrame, meta: dict, fluid: pd.DataFrame | None = None,
-                height: str = "centroid") -> pd.DataFrame:
+                height: str = "H_s") -> pd.DataFrame:
     """All per-sample scalars of a run in one table: t, eps_dot_zx, eps_dot_zz,
     eps_zx, eps_zz, tan_psi, vx_cm, vx_mid, nu, h_surface (+ p_f0 when fluid given,
     interpolated onto the grain sample times)."""

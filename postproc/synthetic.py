@@ -55,7 +55,7 @@ def make_bed(meta: dict, seed=0) -> pd.DataFrame:
     return pd.concat([fix, mob], ignore_index=True)
 
 
-def creep_history(t, nu_0, nu_star=0.585, a=2.0, t_trig0=0.35, gdot_creep=0.05,
+def creep_history(t, nu_0, nu_star=0.585, a=2.0, t_trig0=0.35, gdot_creep=1.0,
                   gdot_growth=40.0, outcome="fail", psi_noise=0.0, brief_dilation=0.0, seed=0):
     """Prescribed strain-rate history (1/s) of a bed.
 
@@ -99,7 +99,8 @@ def _normals(rng, n, p_aligned, theta_deg, spread=0.15):
     v /= np.linalg.norm(v, axis=1)[:, None]
     m = rng.random(n) < p_aligned
     th = np.deg2rad(theta_deg)
-    u = np.array([np.cos(th), 0.0, np.sin(th)]) + spread * rng.normal(size=(m.sum(), 3))
+    # major direction theta in the paper's convention: from +x towards -z
+    u = np.array([np.cos(th), 0.0, -np.sin(th)]) + spread * rng.normal(size=(m.sum(), 3))
     u *= np.sign(rng.random(m.sum()) - 0.5)[:, None]
     v[m] = u / np.linalg.norm(u, axis=1)[:, None]
     return v
@@ -195,7 +196,9 @@ def creep_R_mean(meta: dict, gdot_creep: float, t_end=0.6, dt=2e-3, c=150.0) -> 
     """Creep average (0 < t <= t_trig) of R = 1 - p_f(0)/sigma_zz(0) (Eq. 26) that
     make_run produces with history creep_history(t, nu_0, gdot_creep=gdot_creep):
     p_f(0) from Eq. 23 of the imposed eps_dot_zz with the current nu and bed height,
-    sigma_zz(0) from Eq. 16 with the current nu and H_s (as fig15_16.creep_tc)."""
+    sigma_zz(0) from Eq. 16 with the current nu and H_s (as run_summary.creep_averages), over
+    the analysis' creep window [t_transient, t_trig] (postproc.failure)."""
+    from .failure import transient_time
     t = np.arange(0.0, t_end + 1e-12, dt)
     _, ezz, _, tt = creep_history(t, meta["nu_0"], gdot_creep=gdot_creep)
     E = np.concatenate([[0.0], np.cumsum(0.5 * (ezz[1:] + ezz[:-1]) * np.diff(t))])
@@ -203,7 +206,7 @@ def creep_R_mean(meta: dict, gdot_creep: float, t_end=0.6, dt=2e-3, c=150.0) -> 
     pf0 = model.pf_profile(0.0, nu, meta["H_s"] * np.exp(-E), ezz, meta["d_mean"], meta["eta"], c)
     sig0 = model.sigma_zz_hydrostatic(0.0, nu, meta["H_s"], meta["theta_deg"], meta["rho_s"],
                                       meta["rho_f"], meta["g"])
-    w = (t > 0) & (t <= tt)
+    w = (t >= transient_time(meta) - 1e-12) & (t <= tt)
     return float(np.mean(model.R_from_pressure(pf0, sig0)[w]))
 
 
@@ -214,7 +217,7 @@ def gdot_for_R(meta: dict, R_target: float, t_end=0.6, dt=2e-3) -> float:
     proportional to gamma_dot; a few secant steps converge to 1e-9."""
     if not R_target > 1.0:
         raise ValueError(f"R_target = {R_target}: must be > 1 (a dilating bed sucks fluid in)")
-    g = 0.05
+    g = 1.0
     for _ in range(8):
         r = creep_R_mean(meta, g, t_end, dt) - 1.0
         g *= (R_target - 1.0) / r
@@ -238,8 +241,12 @@ def make_grid(folder: str, thetas, nu0s, t_end=0.6, dt=4e-3, noise_v=1e-4, truth
               **meta_kw) -> list[str]:
     """Synthetic runs folder/nu0{nu_0}_th{theta} for every (theta, nu_0); the dense ones
     (nu_0 > nu*) creep at the shear rate that gives <R> = R_truth(theta, nu_0), so
-    Eq. 28 holds at each angle and Eq. 42 across angles with known s, theta_r.
-    Returns the run folders."""
+    Eq. 28 holds at each angle and Eq. 42 across angles with known s, theta_r. The fluid
+    viscosity defaults to eta/10 (0.0025 Pa s, as the project's reduced-viscosity runs):
+    at the paper's eta the imposed <R> ~ 1.1-1.3 leaves creep rates (Eq. 23) so small that
+    the beds dilate by less than the analysis' nu noise (the paper's time-scale
+    inconsistency, postproc/paper.py). Returns the run folders."""
+    meta_kw.setdefault("eta", 0.0025)
     out = []
     for k, (th, nu0) in enumerate((th, n) for th in thetas for n in nu0s):
         meta = base_meta(nu_0=nu0, theta_deg=th, **meta_kw)

@@ -20,18 +20,14 @@ sys.path.insert(0, str(ROOT))
 
 def summary(folder):
     import numpy as np
+    from postproc import failure, schema
     from postproc import observables as ob
-    from postproc import schema
     run = schema.load_run(str(folder))
     ts = ob.time_series(run.grains, run.meta, run.fluid)
     pf = ts["p_f0"].to_numpy()
     i = int(np.nanargmax(np.abs(pf)))
-    trig = ob.trigger_time(ts.t, ts.tan_psi, window=5)
-    # tan psi = -eps_dot_zz / eps_dot_zx is noise once the bed has stopped: a trigger
-    # counts only while the bed flows (v_x^cm > 1e-4 m/s at the trigger)
+    trig = failure.analyse_failure(ts, run.meta)
     flowing = bool(np.nanmax(np.abs(ts.vx_cm.to_numpy()[-max(1, len(ts) // 4):])) > 1e-4)
-    if np.isfinite(trig["t_trig"]) and abs(np.interp(trig["t_trig"], ts.t, ts.vx_cm)) < 1e-4:
-        trig["t_trig"] = float("nan")
     g = run.grains
     base = g[g.fixed.to_numpy(bool)]
     vb = float(base[base.t == base.t.max()].vx.mean()) if len(base) else 0.0
@@ -43,7 +39,8 @@ def summary(folder):
                 "p_f0_peak_over_sigma": float(pf[i] / sig), "sign": "positive" if pf[i] > 0 else "negative",
                 "p_f0_end": float(pf[-1]), "vx_cm_end": float(ts.vx_cm.iloc[-1]),
                 "nu_end_minus_nu0": float(ts.nu.iloc[-1] - ts.nu.iloc[0]),
-                "t_trig": trig["t_trig"], "tan_psi_max": trig["tan_psi_max"],
+                "regime": trig["regime"], "t_trig": trig["t_trig"], "t_fail": trig["t_fail"],
+                "tan_psi_plus": trig["tan_psi_plus"],
                 "flowing_at_end": flowing, "vx_base_layer_end": vb,
                 "vx_cm_max": float(np.nanmax(ts.vx_cm))}
 

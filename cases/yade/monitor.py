@@ -11,10 +11,11 @@ last checkpoint, not at the current time.
 
 Prints one line every --every simulated seconds (and the last sample): t [s], v_x^cm [m/s],
 the centre-of-mass displacement x_cm [um], the packing fraction nu, the shear strain eps_zx,
-tan psi and the excess pore pressure at the base p_f(0) [Pa]; then the trigger
-(postproc.observables.trigger_time with the shear rate: t_trig, flows_after = 1 a failure,
-0 an arrested slip) and the largest |p_f(0)|, all computed as the workflow's analyse_run
-computes them (postproc.figures._common.analyse). --csv FILE also writes the whole series.
+tan psi and the excess pore pressure at the base p_f(0) [Pa]; then the creep regime, the
+outcome (fails / arrests / undecided), t_trig, t_fail and tan psi+ (postproc.failure) and the
+largest |p_f(0)|, all computed as the workflow's analyse_run computes them
+(postproc.run_summary.analyse). On a run still going, read the outcome as provisional.
+--csv FILE also writes the whole series.
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 from postproc import observables as O  # noqa: E402
 from postproc import schema  # noqa: E402
-from postproc.figures._common import analyse  # noqa: E402
+from postproc.run_summary import analyse  # noqa: E402
 
 
 class MonitorError(Exception):
@@ -70,7 +71,7 @@ def read_progress(run_dir):
 
 def progress(meta, grains, fluid, path=""):
     """Time series and trigger dict exactly as the workflow's analysis computes them
-    (postproc.figures._common.analyse), plus x_cm_um, the mean downslope displacement of the
+    (postproc.run_summary.analyse), plus x_cm_um, the mean downslope displacement of the
     mobile grains since the first sample (um)."""
     ts, trig = analyse(schema.Run(str(path), meta, grains, None, fluid))
     ts = ts.copy()
@@ -107,8 +108,9 @@ def main(argv=None):
           f"eta {meta['eta']} Pa s, samples to t = {ts['t'].iloc[-1]:.4f} s of t_end {meta.get('t_end')}")
     print(every_rows(ts, a.every)[cols].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
     pmax = f", max |p_f(0)| {np.abs(ts['p_f0']).max():.1f} Pa" if "p_f0" in ts else ""
-    print(f"trigger: t_trig {trig['t_trig']:.4g} s, flows_after {trig['flows_after']}, "
-          f"t_onset {trig['t_onset']:.4g} s, tan_psi_max {trig['tan_psi_max']:.3g}{pmax}")
+    outcome = {1.0: "fails", 0.0: "arrests"}.get(trig["fails"], "undecided")
+    print(f"regime {trig['regime']}, {outcome}: t_trig {trig['t_trig']:.4g} s, t_fail {trig['t_fail']:.4g} s, "
+          f"tan_psi+ {trig['tan_psi_plus']:.3g}{pmax}")
     if a.csv:
         tmp = a.csv + ".tmp"
         ts.to_csv(tmp, index=False)

@@ -12,6 +12,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 from .. import observables as ob  # noqa: E402
+from .. import run_summary  # noqa: E402
 from ..schema import Run, load_run  # noqa: E402
 
 plt.rcParams.update({"font.size": 10, "axes.labelsize": 10, "legend.fontsize": 8,
@@ -46,17 +47,9 @@ def long_table(panel, series, x, y, xname="x", yname="y", **extra) -> pd.DataFra
 
 
 def analyse(run: Run) -> tuple[pd.DataFrame, dict]:
-    """Time series (observables.time_series, with p_f0 when fluid is present) and
-    trigger info (observables.trigger_time on tan psi; plus nu_trig, eps_zx_trig).
-    Cached on the Run object."""
-    cache = run.extra.setdefault("_analysis", {})
-    if "ts" not in cache:
-        ts = ob.time_series(run.grains, run.meta, run.fluid)
-        trig = ob.trigger_time(ts["t"], ts["tan_psi"], shear_rate=ts["eps_dot_zx"])
-        trig |= {k + "_trig": v for k, v in ob.values_at(
-            ts["t"], {"nu": ts["nu"], "eps_zx": ts["eps_zx"]}, trig["t_trig"]).items()}
-        cache["ts"], cache["trig"] = ts, trig
-    return cache["ts"], cache["trig"]
+    """Time series and regime/trigger/failure info of a run (postproc.run_summary.analyse,
+    cached on the Run object)."""
+    return run_summary.analyse(run)
 
 
 def label_run(run: Run, theta=False) -> str:

@@ -1,5 +1,7 @@
 """Fig. 6: excess pore pressure at the base p_f(z=0, t) and dilatancy tan psi(t) for
-several nu_0, trigger time marked (dashed line; observables.trigger_time)."""
+several nu_0, with the paper's trigger t_trig (dashed line, dot at psi = 0) and the end of
+dilation t_fail (dotted; postproc.failure) of the beds that fail; the tilt transient
+(excluded from every decision) shaded."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -28,12 +30,20 @@ def make(runs, out_base: str, smooth: int = 9) -> dict:
         a2.plot(ts["t"], f, color=c, lw=1.5, label=lab)
         rows += [long_table("b", s + ":raw", ts["t"], ts["tan_psi"], "t_s", "tan_psi"),
                  long_table("b", s + ":filtered", ts["t"], f, "t_s", "tan_psi")]
-        tt = trig["t_trig"]
+        tt, tf = trig["t_trig"], trig["t_fail"]
         if np.isfinite(tt):
             for a in (a1, a2):
                 a.axvline(tt, color=c, ls="--", lw=0.8)
             a2.plot([tt], [0.0], "o", color=c, ms=4)
             rows.append(long_table("b", s + ":trigger", [tt], [0.0], "t_s", "tan_psi"))
+        if np.isfinite(tf):
+            for a in (a1, a2):
+                a.axvline(tf, color=c, ls=":", lw=0.8)
+            rows.append(long_table("a", s + ":t_fail", [tf], [0.0], "t_s", "p_f0_Pa"))
+        t_tr = trig["t_transient"]
+    if runs:
+        for a in (a1, a2):
+            a.axvspan(0.0, t_tr, color="grey", alpha=0.15, lw=0)
     a1.set_xlabel("t (s)")
     a1.set_ylabel(r"$p_f(z=0)$ (Pa)")
     a2.set_xlabel("t (s)")

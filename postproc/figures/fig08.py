@@ -3,7 +3,8 @@
     (fits.fit_trigger_scaling), nu* from Eq. 13 (_runtable.model_fits);
 (b) Eq. 37, nu_trig/nu_0 = 1 - a (nu_0 - nu*) eps_zx^trig with a, nu* from Eq. 13
     and the mean failure strain of the angle's dilating runs (no free parameter).
-Only dilating runs (a trigger found) have a t_trig. nu_trig/nu_0 divides by the
+Only dense runs that fail (_runtable.failing) have a t_trig; arrested and undecided runs
+are left out. nu_trig/nu_0 divides by the
 measured nu at the first sample (as Fig. 15), not the nominal nu_0 of run.json, so
 that the plotted ratio is the relative compaction/dilation of the bed itself."""
 from __future__ import annotations
@@ -14,7 +15,7 @@ import pandas as pd
 
 from .. import fits, model
 from ._common import colours, long_table, save
-from ._runtable import model_fits, run_table
+from ._runtable import failing, model_fits, run_table
 
 
 def make(runs, out_base: str) -> dict:
@@ -23,7 +24,9 @@ def make(runs, out_base: str) -> dict:
     a, ns = mf["a"][0], mf["nu_star"][0]
     if not (np.isfinite(a) and np.isfinite(ns)):
         raise ValueError("Fig. 8 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
-    dil = tab[tab["dilating"]]
+    dil = failing(tab)
+    if dil.empty:
+        raise ValueError("Fig. 8 needs dense runs that fail (a trigger)")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.5, 3.4))
     rows = []
     ths = sorted(dil["theta_deg"].unique())

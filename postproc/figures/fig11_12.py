@@ -1,5 +1,5 @@
-"""Figs. 11 and 12: profiles averaged over the creep phase (samples with
-0 < t <= t_trig) of the dense bed at every theta (paper: nu_0 = 0.63, theta = 24,
+"""Figs. 11 and 12: profiles averaged over the creep window (postproc.failure: from the end
+of the tilt transient to t_trig, else t_fail, else the end of the record) of the dense bed at every theta (paper: nu_0 = 0.63, theta = 24,
 26, 28 deg). Slices of 4 d every 4 d; z = slice centre above the base.
 
 Fig. 11: <v_x>(z) and <v_z>(z), error bars = standard deviation over the creep samples.
@@ -8,8 +8,8 @@ Fig. 12: <p_f>(z) with Eq. 23, p_f(z) = c eta nu^2 (H_s^2 - z^2) eps_dot_zz / (2
   (no fitted parameter, c = 150); and the local dilatancy <tan psi>(z) = <v_z>(z) / <v_x>(z)
   (Eqs. 1, 2, 5 applied to the layer [0, z] with the base at rest; ratio of the creep
   averages, robust where v_x ~ 0 at t = 0), with the bed value <tan psi> (top slice,
-  creep average of observables.strain_rates) dashed. Runs without a trigger (no creep
-  phase) are skipped; ValueError when none is left."""
+  creep average of observables.strain_rates) dashed. Runs that are not in the dense
+  regime are skipped; ValueError when none is left."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -18,31 +18,32 @@ import pandas as pd
 from matplotlib.ticker import MaxNLocator
 
 from .. import model
+from ..run_summary import creep_mask
 from ._common import analyse, as_run, colours, long_table, save, slice_profiles
 
 
 def creep_profiles(run) -> dict | None:
-    """Creep averages of one run (None without a trigger): 'grains' (z, vx, vx_std,
+    """Creep averages of one run (None unless it is dense): 'grains' (z, vx, vx_std,
     vz, vz_std, tan_psi), 'fluid' (z, p_f, p_f_std) or None, and the bed scalars
-    nu, eps_dot_zz, tan_psi (creep means of the time series), t_trig, n_samples."""
-    ts, trig = analyse(run)
-    tt = trig["t_trig"]
-    if not np.isfinite(tt):
+    nu, eps_dot_zz, tan_psi (creep means of the time series), the window (t0, t1), n_samples."""
+    ts, info = analyse(run)
+    if info["regime"] != "dense":
         return None
+    t0, t1 = info["t_transient"], info["t_creep_end"]
     pr, fl = slice_profiles(run)
-    g = pr[(pr["t"] > 0) & (pr["t"] <= tt)].groupby("z")
+    g = pr[(pr["t"] >= t0) & (pr["t"] <= t1)].groupby("z")
     G = pd.DataFrame({"vx": g["vx"].mean(), "vx_std": g["vx"].std(ddof=0), "vz": g["vz"].mean(),
                       "vz_std": g["vz"].std(ddof=0)}).reset_index()
     with np.errstate(invalid="ignore", divide="ignore"):
         G["tan_psi"] = G["vz"] / G["vx"]
     F = None
     if fl is not None:
-        f = fl[(fl["t"] > 0) & (fl["t"] <= tt)].groupby("z")
+        f = fl[(fl["t"] >= t0) & (fl["t"] <= t1)].groupby("z")
         F = pd.DataFrame({"p_f": f["p_f"].mean(), "p_f_std": f["p_f"].std(ddof=0)}).reset_index()
-    w = (ts["t"] > 0) & (ts["t"] <= tt)
+    w = creep_mask(ts, info)
     return {"grains": G, "fluid": F, "nu": float(ts["nu"][w].mean()),
             "eps_dot_zz": float(ts["eps_dot_zz"][w].mean()), "tan_psi": float(ts["tan_psi"][w].mean()),
-            "t_trig": tt, "n_samples": int(w.sum())}
+            "t0": t0, "t1": t1, "n_samples": int(w.sum())}
 
 
 def _runs(runs):
@@ -50,7 +51,7 @@ def _runs(runs):
     out = [(r, creep_profiles(r)) for r in runs]
     out = [(r, cp) for r, cp in out if cp is not None]
     if not out:
-        raise ValueError("no run with a creep phase (trigger) among the runs given")
+        raise ValueError("no run in the dense creep regime among the runs given")
     return out
 
 
@@ -69,7 +70,7 @@ def make11(runs, out_base: str) -> dict:
             ax.errorbar(G[col], G["z"] / d, xerr=G[col + "_std"], fmt="o-", ms=3, capsize=2,
                         color=c, label=_lab(run))
             rows.append(long_table(p, s, G["z"], G[col], "z_m", col + "_m_s", std=G[col + "_std"],
-                                   nu_0=run.nu_0, theta_deg=run.theta_deg, t_trig_s=cp["t_trig"]))
+                                   nu_0=run.nu_0, theta_deg=run.theta_deg, t0_s=cp["t0"], t1_s=cp["t1"]))
     axes[0].set_xlabel(r"$\langle v_x\rangle$ (m/s)")
     axes[1].set_xlabel(r"$\langle v_z\rangle$ (m/s)")
     axes[0].set_ylabel(r"$z/d$ (-)")
@@ -77,7 +78,7 @@ def make11(runs, out_base: str) -> dict:
         ax.grid(alpha=0.3)
         ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
         ax.xaxis.set_major_locator(MaxNLocator(5))
-    axes[0].legend(loc="upper left", title=r"creep average, $0 < t \leq t_{trig}$")
+    axes[0].legend(loc="upper left", title="creep average (after the tilt transient)")
     fig.tight_layout()
     return save(fig, out_base, pd.concat(rows, ignore_index=True))
 

@@ -1,7 +1,7 @@
 """Fig. 14: tan(theta)/<R> vs nu_0 per theta, with the linear fit of Eq. 28,
 tan theta/<R> = mu*(theta) + a b (nu_0 - nu*) (fits.fit_R_line per angle, nu* from
-Eq. 13). <R> = creep average of R = 1 - p_f(0)/sigma_zz(0) (Eq. 26, fig15_16.creep_tc).
-Only dilating runs with a finite <R> are plotted."""
+Eq. 13). <R> = creep average of R = 1 - p_f(0)/sigma_zz(0) (Eq. 26, run_summary.creep_averages: creep window after the tilt transient).
+Only dense runs (postproc.failure regime) with a finite <R> are plotted."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -9,16 +9,17 @@ import numpy as np
 import pandas as pd
 
 from ._common import colours, long_table, save
-from ._runtable import fmt_pm, model_fits, run_table
+from ._runtable import dense, fmt_pm, model_fits, run_table
 
 
 def make(runs, out_base: str) -> dict:
     tab = run_table(runs)
     mf = model_fits(tab)
     ns = mf["nu_star"][0]
-    d = tab[tab["dilating"] & np.isfinite(tab["R_mean"]) & (tab["R_mean"] > 0)]
+    d = dense(tab)
+    d = d[np.isfinite(d["R_mean"].astype(float)) & (d["R_mean"] > 0)]
     if d.empty:
-        raise ValueError("Fig. 14 needs dilating runs with a creep-averaged R")
+        raise ValueError("Fig. 14 needs dense runs with a creep-averaged R")
     fig, ax = plt.subplots(figsize=(4.8, 3.5))
     rows = []
     ths = sorted(d["theta_deg"].unique())

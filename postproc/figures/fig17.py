@@ -2,7 +2,8 @@
 t_trig/t_c = a (nu_0 - nu*) eps_zx^trig: solid = prediction with a, nu* from Eq. 13
 and the mean failure strain <eps_zx^trig> (no free parameter); dotted = the same
 line with the prefactor a fitted to these points (fits.fit_trigger_prefactor, nu*
-fixed). t_c from Eq. 30 with the creep-averaged <R> (fig15_16.creep_tc)."""
+fixed). t_c from Eq. 30 with the creep-averaged <R> (run_summary.creep_averages); a run
+without one (<R> <= 1, no fluid) is left out, never given a t_c fitted to its own creep."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -11,17 +12,18 @@ import pandas as pd
 
 from .. import fits, model
 from ._common import colours, long_table, save
-from ._runtable import fmt_pm, model_fits, run_table
+from ._runtable import failing, fmt_pm, model_fits, run_table
 
 
 def make(runs, out_base: str) -> dict:
     tab = run_table(runs)
     mf = model_fits(tab)
     a, ns, e = mf["a"][0], mf["nu_star"][0], mf["eps_zx_trig_mean"][0]
-    d = tab[tab["dilating"] & np.isfinite(tab["t_c"]) & (tab["t_c"] > 0)].copy()
+    d = failing(tab)
+    d = d[np.isfinite(d["t_c"].astype(float)) & (d["t_c"] > 0)].copy()
     if d.empty or not np.isfinite(a * ns * e):
-        raise ValueError("Fig. 17 needs dilating runs with t_c and a, nu* (Eq. 13): "
-                         + "; ".join(mf["notes"]))
+        raise ValueError("Fig. 17 needs dense runs that fail with t_c (Eq. 30: <R> > 1, a fluid record) "
+                         "and a, nu* (Eq. 13): " + "; ".join(mf["notes"]))
     d["y"] = d["t_trig"] / d["t_c"]
     fig, ax = plt.subplots(figsize=(4.8, 3.5))
     rows = []

@@ -1,24 +1,26 @@
 """Fig. S1: backend comparison on the same beds. v_x^cm(t), nu(t) and p_f(z=0, t)
 overlaid for every backend (colour = bed and angle, line style = backend), trigger
 times marked; plus a summary per run (panel 'summary' of the CSV): creep-phase means of
-v_x^cm, nu and p_f0 (over [0, t_trig] when the run has a trigger, else over the whole
-run) and t_trig, with the relative difference to the first backend on the same bed."""
+v_x^cm, nu and p_f0 over the creep window (postproc.failure: after the tilt transient, to
+t_trig when the run has one, else to t_fail or the end of the record) and t_trig, with the
+relative difference to the first backend on the same bed."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
+from ..run_summary import creep_mask
 from ._common import analyse, as_run, colours, long_table, save
 
 STYLES = ["-", "--", ":", "-."]
 
 
 def summary(run) -> dict[str, float]:
-    """Creep-phase means (over [0, t_trig], or the whole run without a trigger) and t_trig."""
+    """Creep-window means and t_trig."""
     ts, trig = analyse(run)
     tt = trig["t_trig"]
-    sel = ts["t"] <= tt if np.isfinite(tt) else np.ones(len(ts), bool)
+    sel = creep_mask(ts, trig)
     out = {"t_trig": float(tt), "vx_cm_creep": float(ts["vx_cm"][sel].mean()), "nu_creep": float(ts["nu"][sel].mean())}
     out["p_f0_creep"] = float(ts["p_f0"][sel].mean()) if "p_f0" in ts else np.nan
     return out

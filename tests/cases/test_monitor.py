@@ -16,7 +16,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 from postproc import schema, synthetic  # noqa: E402
-from postproc.figures._common import analyse  # noqa: E402
+from postproc.run_summary import analyse  # noqa: E402
 
 import monitor  # noqa: E402
 
@@ -42,6 +42,11 @@ def runs(tmp_path_factory):
     return done, running, meta
 
 
+def _same(a, b):
+    """Equal dicts, NaN equal to NaN."""
+    return a.keys() == b.keys() and all(a[k] == b[k] or (a[k] != a[k] and b[k] != b[k]) for k in a)
+
+
 def test_same_numbers_as_the_workflow(runs):
     done, running, meta = runs
     r = schema.load_run(str(done))
@@ -51,10 +56,10 @@ def test_same_numbers_as_the_workflow(runs):
     ts, trig = monitor.progress(m, g, f, done)
     for c in ("t", "vx_cm", "nu", "eps_zx", "tan_psi", "p_f0"):
         np.testing.assert_array_equal(ts[c].to_numpy(), ts_w[c].to_numpy())
-    assert trig["t_trig"] == trig_w["t_trig"] and trig["flows_after"] == trig_w["flows_after"]
+    assert _same(trig, trig_w)
     # the imposed trigger (synthetic.creep_history), within the filter's resolution (9 samples)
     assert trig["t_trig"] == pytest.approx(meta["synthetic"]["t_trig"], abs=9 * 2e-3)
-    assert trig["flows_after"] == 1.0
+    assert trig["regime"] == "dense" and trig["fails"] == 1.0
     # x_cm_um: the mean displacement of the mobile grains, from the raw positions
     mob = r.grains[~r.grains["fixed"]]
     x = mob.groupby("t")["x"].mean()
@@ -69,7 +74,7 @@ def test_checkpoint_layout_gives_the_same_series(runs):
     ts_d, trig_d = monitor.progress(*monitor.read_progress(done)[:3], done)
     np.testing.assert_array_equal(ts["tan_psi"].to_numpy(), ts_d["tan_psi"].to_numpy())
     np.testing.assert_array_equal(ts["p_f0"].to_numpy(), ts_d["p_f0"].to_numpy())
-    assert trig == trig_d
+    assert _same(trig, trig_d)
 
 
 def test_cli_prints_the_trigger_and_writes_csv(runs, tmp_path):
@@ -83,7 +88,7 @@ def test_cli_prints_the_trigger_and_writes_csv(runs, tmp_path):
     assert len(lines) == 1 + 1 + 7 + 1   # header line, column names, t = 0, 0.1 .. 0.6, trigger
     t_trig = float(lines[-1].split("t_trig ")[1].split(" s")[0])
     assert t_trig == pytest.approx(meta["synthetic"]["t_trig"], abs=9 * 2e-3)
-    assert "flows_after 1.0" in lines[-1]
+    assert lines[-1].startswith("regime dense, fails:")
     ts = pd.read_csv(csv)
     assert len(ts) == 301 and {"t", "tan_psi", "p_f0", "x_cm_um"} <= set(ts.columns)
 

@@ -53,8 +53,11 @@ def test_fig06_trigger_marked(runs, tmp_path):
     tab = _check_files(fig06.make(runs, str(tmp_path / "fig06")))
     trig = tab[tab.series.str.endswith(":trigger")]
     # dense synthetic beds trigger at t_trig0 (nu0 - 0.585)/0.03 (creep_history)
-    dense = [n for n in NU0 if n > 0.585]
-    assert len(trig) == len(dense)
+    # tan psi+ = 2 (nu0 - 0.585) is 3x the regime's noise threshold (0.01) from nu_0 = 0.60 on;
+    # the 0.59 bed (tan psi+ 0.01, a 58 ms creep) is at the threshold and may go either way
+    dense = [n for n in NU0 if n >= 0.60]
+    assert set(dense) <= {float(s.split("=")[1].split(":")[0]) for s in trig.series}
+    assert "nu0=0.570:trigger" not in set(trig.series)
     for nu0 in dense:
         tt = trig[trig.series == f"nu0={nu0:.3f}:trigger"]["x"].iloc[0]
         assert tt == pytest.approx(0.35 * (nu0 - 0.585) / 0.03, abs=0.02)
@@ -69,7 +72,8 @@ def test_fig13_fit(runs, tmp_path):
     # creep_history imposes tan psi+ = 2 (nu0 - 0.585)
     assert abs(fit["a"] - 2.0) < max(3 * fit["a_err"], 0.1)
     assert abs(fit["nu_star"] - 0.585) < max(3 * fit["nu_star_err"], 0.003)
-    assert (tab[tab.series == "data"]["y"].notna()).sum() >= 4
+    assert tab[tab.series == "theta=26"]["fitted"].sum() >= 4
+    assert not tab[(tab.series == "theta=26") & np.isclose(tab.x, 0.57)]["fitted"].any()   # loose
 
 
 def test_fig04_maps(runs, tmp_path):
@@ -82,7 +86,7 @@ def test_fig04_maps(runs, tmp_path):
 def test_fig09_fig15_fig16(runs, tmp_path):
     from postproc.figures import fig09, fig15_16
     tab = _check_files(fig09.make(runs, str(tmp_path / "fig09")))
-    assert tab.series.str.endswith(":failure").sum() == 5
+    assert tab.series.str.endswith(":failure").sum() >= 4          # the dense beds 0.60 .. 0.63 fail
     t15 = _check_files(fig15_16.make15(runs, str(tmp_path / "fig15")))
     t16 = _check_files(fig15_16.make16(runs, str(tmp_path / "fig16")))
     d = t15[t15.series != "model"]
@@ -108,7 +112,7 @@ def test_fig18_fig19(runs, tmp_path):
 # with synthetic.EQ42_TRUTH (s = 0.5, theta_r = 20 deg, mu*(theta_r) = tan 20, ab = 0.5,
 # nu* = 0.585); tan psi(t) = a (nu_0 - nu*) sin(pi t / t_trig), a = 2 (creep_history).
 THETAS = [24.0, 26.0, 28.0]
-GRID_NU0 = [0.57, 0.59, 0.61, 0.63]
+GRID_NU0 = [0.57, 0.60, 0.615, 0.63]
 TRUTH = synthetic.EQ42_TRUTH
 
 
@@ -125,7 +129,7 @@ def grid(tmp_path_factory):
 
 def _truth_history(nu0, th, t):
     """(gamma_dot, eps_dot_zz, tan_psi, t_trig) imposed on the grid run (nu0, th)."""
-    meta = synthetic.base_meta(nu_0=nu0, theta_deg=th)
+    meta = synthetic.base_meta(nu_0=nu0, theta_deg=th, eta=0.0025)    # make_grid's viscosity
     g = synthetic.gdot_for_R(meta, synthetic.R_truth(th, nu0), 0.6, 4e-3)
     return synthetic.creep_history(np.asarray(t, float), nu0, gdot_creep=g)
 
@@ -163,7 +167,7 @@ def test_fig08_trigger_table_and_model_lines(grid, tmp_path):
     tab = _check_files(fig08.make(list(grid.values()), str(tmp_path / "fig08")))
     for th in THETAS:
         a = tab[(tab.panel == "a") & (tab.series == f"theta={th:g}")]
-        assert len(a) == 3                                   # the dilating beds 0.59..0.63
+        assert len(a) == 3                                   # the dense beds 0.60..0.63
         for nu0, tt in zip(a["x"], a["y"]):
             assert tt == pytest.approx(_tt(nu0), abs=0.02)
             # nu_trig/nu(0) = exp(int_0^t_trig eps_dot_zz dt) of the imposed motion
@@ -171,7 +175,10 @@ def test_fig08_trigger_table_and_model_lines(grid, tmp_path):
             _, ezz, _, _ = _truth_history(nu0, th, t)
             want = np.exp(np.trapezoid(ezz, t))
             got = tab[(tab.panel == "b") & (tab.series == f"theta={th:g}") & np.isclose(tab.x, nu0)]["y"]
-            assert got.iloc[0] == pytest.approx(want, abs=2e-4)
+            # nu(t) follows the bed surface by the top slice's mean displacement (observables.
+            # global_packing_fraction), whose grains sit ~2 d below H_s: the dilation is seen
+            # ~8 % (2 d / H_s) short of the affine one -> tolerance 10 % of the dilation
+            assert got.iloc[0] == pytest.approx(want, abs=max(2e-4, 0.1 * (1 - want)))
         m = tab[(tab.panel == "a") & (tab.series == f"theta={th:g}:Eq36")]
         K, ns = m["K_s"].iloc[0], m["nu_star"].iloc[0]
         x = m["x"].iloc[30]
@@ -212,9 +219,12 @@ def test_fig11_fig12_creep_profiles(grid, tmp_path):
         gd, _, _, _ = _truth_history(0.63, th, [0.1])
         a = t11[(t11.panel == "a") & (t11.series == f"theta={th:g}") & (t11.x > 5 * d) & (t11.x < 20 * d)]
         np.testing.assert_allclose(a["y"], gd[0] * a["x"], rtol=0.1)   # creep <v_x> = gamma_dot z (+ post-trigger samples)
-        # <tan psi> = mean of a (nu0 - nu*) sin(pi t / t_trig) over [0, t_trig] = 2/pi a (nu0 - nu*)
+        # <tan psi> = mean of a (nu0 - nu*) sin(pi t / t_trig) over the creep window [t0, t_trig]
+        # (t0 = 0.02 s, the tilt transient): a (nu0 - nu*) (1 + cos(pi t0 / t_trig)) t_trig / (pi (t_trig - t0))
         bed = t12[t12.series == f"theta={th:g}:bed"]["y"].iloc[0]
-        assert bed == pytest.approx(2 / np.pi * 2.0 * (0.63 - 0.585), rel=0.08)
+        tt, t0 = _tt(0.63), 0.02
+        want = 2.0 * (0.63 - 0.585) * (1 + np.cos(np.pi * t0 / tt)) * tt / (np.pi * (tt - t0))
+        assert bed == pytest.approx(want, rel=0.05)
         # Eq. 23 line equals the hand-computed formula at one height
         m = t12[t12.series == f"theta={th:g}:Eq23"]
         r = m.iloc[20]
@@ -230,7 +240,7 @@ def test_fig11_fig12_creep_profiles(grid, tmp_path):
 
 def test_fig11_without_creep_is_an_error(grid, tmp_path):
     from postproc.figures import fig11_12
-    with pytest.raises(ValueError, match="creep phase"):
+    with pytest.raises(ValueError, match="dense creep regime"):
         fig11_12.make11([grid[(0.57, 26.0)]], str(tmp_path / "fig11"))
 
 
@@ -257,9 +267,11 @@ def test_fig17_eq35(grid, tmp_path):
     m = tab[tab.series == "Eq35"]
     r = m.iloc[10]
     assert r.y == pytest.approx(r.a * (r.x - r.nu_star) * r.eps_zx_trig_mean, rel=1e-12)
-    # synthetic creep: t_c = 1/<|eps_dot_zz|> (Eqs. 23, 26, 30 consistent), so
-    # t_trig/t_c = <tan psi> gamma_dot t_trig = (2/pi) a (nu_0 - nu*) eps_zx^trig
-    pred = 2 / np.pi * 2.0 * (d["x"] - 0.585) * d["eps_zx_trig"]
+    # synthetic creep: t_c = 1/<|eps_dot_zz|> over the creep window [t0, t_trig] (Eqs. 23, 26, 30
+    # consistent), so t_trig/t_c = <tan psi> gamma_dot t_trig with <tan psi> the window mean of
+    # a (nu_0 - nu*) sin(pi t / t_trig): (1 + cos(pi t0 / t_trig)) t_trig / (pi (t_trig - t0)) of it
+    tt, t0 = d["t_trig_s"], 0.02
+    pred = 2.0 * (d["x"] - 0.585) * d["eps_zx_trig"] * (1 + np.cos(np.pi * t0 / tt)) * tt / (np.pi * (tt - t0))
     np.testing.assert_allclose(d["y"], pred, rtol=0.15)
 
 
@@ -280,19 +292,20 @@ def test_fig21_recovers_s_and_theta_r(grid, tmp_path):
     assert abs(c["s"] - TRUTH["s"]) < max(3 * c["s_err"], 0.05)
     assert abs(c["theta_r_deg"] - TRUTH["theta_r_deg"]) < max(3 * c["theta_r_deg_err"], 1.0)
     assert c["s_err"] < 0.2 and c["theta_r_deg_err"] < 2.0
-    r = tab[tab.series == "nu0=0.610:Eq42"].iloc[40]
+    r = tab[tab.series == "nu0=0.615:Eq42"].iloc[40]
     T, Tr = r.x, np.tan(np.deg2rad(r.theta_r_deg))
-    want = T / (r.mu_star_r + r.s * (T - Tr) + r.ab * (0.61 - r.nu_star))
+    want = T / (r.mu_star_r + r.s * (T - Tr) + r.ab * (0.615 - r.nu_star))
     assert r.y == pytest.approx(want, rel=1e-10)
-    lin = tab[tab.series == "nu0=0.610:Eq42_linear"]
-    at_r = np.interp(Tr, lin["x"], lin["y"])                 # tangent at theta_r
-    assert at_r == pytest.approx(Tr / (r.mu_star_r + r.ab * (0.61 - r.nu_star)), rel=1e-3)
-    # theta_r from a tilting test given: s and mu*(theta_r) fitted, theta_r fixed
+    assert r.mu_star_r == pytest.approx(Tr, rel=1e-12)       # repose condition mu*(theta_r) = tan theta_r
+    # the linear approximation is tan theta / tan theta_r: 1 at theta_r, not a tangent of Eq. 42
+    lin = tab[tab.series == "linear"]
+    np.testing.assert_allclose(lin["y"], lin["x"] / Tr, rtol=1e-12)
+    # theta_r from a tilting test given: only s fitted, mu*(theta_r) = tan theta_r fixed
     res2 = fig21.make(list(grid.values()), str(tmp_path / "fig21b"), theta_r_deg=20.0)
     c2 = res2["constants"]
     assert c2["theta_r_deg"] == 20.0 and c2["theta_r_measured"]
     assert abs(c2["s"] - TRUTH["s"]) < 0.05
-    assert abs(c2["mu_star_r"] - TRUTH["mu_star_r"]) < 0.01
+    assert c2["mu_star_r"] == pytest.approx(np.tan(np.deg2rad(20.0)), rel=1e-12)
 
 
 def test_fig03_snapshot(runs, tmp_path):
@@ -304,7 +317,8 @@ def test_fig03_snapshot(runs, tmp_path):
     # default time: strongest base suction of the creep, tan psi+ sin(pi t/t_trig) x const
     # shear rate peaks at t_trig/2 (contacts sampled every 10 ms)
     assert t0 == pytest.approx(0.5 * 0.35 * (0.63 - 0.585) / 0.03, abs=0.02)
-    g = run.grains[np.isclose(run.grains["t"], t0)]
+    tg = np.unique(run.grains["t"])
+    g = run.grains[run.grains["t"] == tg[np.argmin(np.abs(tg - t0))]]
     gr = tab[tab.kind.isin(["grain", "base_grain"])]
     assert len(gr) == len(g) and (tab.kind == "base_grain").sum() == int(g["fixed"].sum())
     np.testing.assert_allclose(np.sort(gr["value"]), np.sort(np.sqrt(g.vx ** 2 + g.vy ** 2 + g.vz ** 2)))
@@ -315,7 +329,8 @@ def test_fig03_snapshot(runs, tmp_path):
     seg = np.sqrt((ct.x2 - ct.x) ** 2 + (ct.y2 - ct.y) ** 2 + (ct.z2 - ct.z) ** 2)
     np.testing.assert_allclose(seg, run.d, rtol=1e-9)        # |l| = d in the synthetic contacts
     pf = tab[tab.kind == "p_f"]
-    f = run.fluid[np.isclose(run.fluid["t"], t0)]
+    tf = np.unique(run.fluid["t"])
+    f = run.fluid[run.fluid["t"] == tf[np.argmin(np.abs(tf - t0))]]
     np.testing.assert_allclose(pf["value"].to_numpy(), f["p_f"].to_numpy())
     assert pf["value"].min() < 0
 

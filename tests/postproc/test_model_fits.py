@@ -71,14 +71,11 @@ def test_eq41_eq42_and_linear_approximation():
     assert model.mu_star_theta(26.0, 0.4, 0.5, tr) == pytest.approx(0.4 + 0.5 * (TAN26 - Tr), rel=1e-12)
     R = model.R_theta(26.0, 0.4, 0.5, tr, 2.0, 0.3, 0.62, 0.58)
     assert R == pytest.approx(TAN26 / (0.4 + 0.5 * (TAN26 - Tr) + 0.024), rel=1e-12)
-    args = (0.4, 0.5, tr, 2.0, 0.3, 0.62, 0.58)
-    assert model.R_theta_linear(tr, *args) == pytest.approx(model.R_theta(tr, *args))
-    # same slope d R / d tan theta at theta_r
-    h = 1e-4
-    th_p, th_m = math.degrees(math.atan(Tr + h)), math.degrees(math.atan(Tr - h))
-    slope = (model.R_theta(th_p, *args) - model.R_theta(th_m, *args)) / (2 * h)
-    slope_lin = (model.R_theta_linear(th_p, *args) - model.R_theta_linear(th_m, *args)) / (2 * h)
-    assert slope_lin == pytest.approx(slope, rel=1e-6)
+    # the paper's linear approximation (Fig. 21): <R> = tan theta / tan theta_r, i.e. Eq. 42
+    # with s = 0, mu*(theta_r) = tan theta_r and no dilatancy term (ab = 0)
+    assert model.R_theta_linear(26.0, tr) == pytest.approx(TAN26 / Tr, rel=1e-12)
+    assert model.R_theta_linear(26.0, tr) == pytest.approx(model.R_theta(26.0, Tr, 0.0, tr, 0.0, 0.3, 0.62, 0.58))
+    assert model.R_theta_linear(tr, tr) == pytest.approx(1.0)
 
 
 def _within(res, name, true, k=3.0):
@@ -161,9 +158,14 @@ def test_fit_mu_star_theta():
     tr, s = 21.0, 0.45
     Tr = math.tan(math.radians(tr))
     mu = model.mu_star_theta(th, Tr, s, tr) + 0.002 * rng.normal(size=th.size)
-    r = fits.fit_mu_star_theta(th, mu, theta_r_deg=tr)
+    r = fits.fit_mu_star_theta(th, mu, theta_r_deg=tr)   # theta_r given: only s is free
+    assert r.names == ["s"] and r.dof == th.size - 1
     _within(r, "s", s)
-    _within(r, "mu_star_r", Tr)
+    assert r["mu_star_r"] == Tr
+    # a line through (tan theta_r, tan theta_r): data generated with another mu*(theta_r)
+    # are fitted with the repose value, not with their own intercept
+    r2 = fits.fit_mu_star_theta(th, model.mu_star_theta(th, Tr + 0.05, s, tr), theta_r_deg=tr)
+    assert r2["mu_star_r"] == Tr and r2["s"] != pytest.approx(s, abs=0.01)
     r = fits.fit_mu_star_theta(th, mu)   # theta_r fitted with mu*(theta_r) = tan theta_r
     _within(r, "s", s)
     _within(r, "theta_r_deg", tr)

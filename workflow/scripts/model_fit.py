@@ -26,11 +26,11 @@ def num(x):
     return float(x) if wfutil.is_finite(x) else nan
 
 
-tab = pd.DataFrame([{"nu_0": r["nu_0"], "theta_deg": r["theta_deg"], "dilating": bool(r["dilating"]),
-                     "tan_psi_plus": num(r["tan_psi_max"]), "R_mean": num(r["R_mean"]),
+tab = pd.DataFrame([{"nu_0": r["nu_0"], "theta_deg": r["theta_deg"], "regime": r["regime"],
+                     "fails": num(r["fails"]), "tan_psi_plus": num(r["tan_psi_plus"]), "R_mean": num(r["R_mean"]),
                      "eps_zx_trig": num(r["eps_zx_trig"])} for r in runs],
-                   columns=["nu_0", "theta_deg", "dilating", "tan_psi_plus", "R_mean", "eps_zx_trig"])
-rep = [json.load(open(p))["theta_r_deg"] for p in smk.input.repose]
+                   columns=["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "R_mean", "eps_zx_trig"])
+rep = [wfutil.repose_angle(json.load(open(p))) for p in smk.input.repose]
 C = fit_constants(tab, rep, theta_main=float(smk.params.theta_main))
 
 wfutil.write_json(smk.output[0], {"backend": smk.wildcards.backend, "theta_main": float(smk.params.theta_main),

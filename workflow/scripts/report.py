@@ -9,6 +9,9 @@ import wfutil  # noqa: E402
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
+from postproc import paper  # noqa: E402
+from postproc.paper import PAPER  # noqa: E402
+
 smk = snakemake  # noqa: F821
 cfg = smk.config
 out = str(smk.output[0])
@@ -20,10 +23,10 @@ CONSTANTS = [  # key, symbol, meaning
     ("ab", "a b", "slope of tan theta/<R> vs nu_0 - nu*, common to every angle (Eq. 28)"),
     ("s", "s", "slope of mu*(theta) (Eq. 41)"),
     ("mu_star_r", "mu*(theta_r)", "mu* at the angle of repose (Eq. 41)"),
-    ("theta_r_deg", "theta_r (deg)", "angle of repose (dry tilting test, else Eq. 41 fit)"),
+    ("theta_r_deg", "theta_r (deg)", "angle of repose: the material's stop angle (dry tilting tests), else Eq. 41 fit"),
     ("theta_r_fit_deg", "theta_r fit (deg)", "angle of repose fitted from the runs (Eq. 41, mu*(theta_r) = tan theta_r)"),
-    ("eps_zx_trig_mean", "<eps_zx^trig>", "mean failure strain of the dense beds"),
-    ("nu_transition", "nu_c", "loose/dense transition packing fraction (trigger or not)"),
+    ("eps_zx_trig_mean", "<eps_zx^trig>", "mean strain at the trigger of the dense beds that fail"),
+    ("nu_transition", "nu_c", "loose/dense transition packing fraction (creep regimes at theta_main)"),
 ]
 
 
@@ -34,11 +37,11 @@ def fmt(x, nd=4):
     return f"{x:.{nd}g}"
 
 
-def after_trigger(r):
-    v = r.get("flows_after_trigger")
+def fails(r):
+    v = r.get("fails")
     if v is None or not wfutil.is_finite(v):
-        return "–"
-    return "flows" if float(v) else "arrests"  # trigger_time's flows_after: 1.0 or 0.0
+        return "undecided"
+    return "fails" if float(v) else "arrests"   # postproc.failure step 2
 
 
 def pm(c):
@@ -75,25 +78,53 @@ for k, sym, meaning in CONSTANTS + [(k, k.replace("mu_star_th", "mu*(theta = ") 
 L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of points used.", ""]
 
 L += ["## Runs", "",
-      "| backend | nu_0 | theta (deg) | status | t_end (s) | dilating | max abs p_f(0) (Pa) | tan psi+ "
-      "| t_trig (s) | after t_trig | nu_trig | eps_zx^trig | <R> | t_c (s) | v_x^cm end (m/s) | nu end "
-      "| kappa | max Mach | wall (s) |",
-      "| --- " * 19 + "|"]
+      "| backend | nu_0 | theta (deg) | status | t_end (s) | regime | outcome | tan psi+ | t_trig (s) "
+      "| eps_zx^trig | nu_trig | t_fail (s) | eps_zx^fail | nu_fail | <R> | t_c (s) | max abs p_f(0) (Pa) "
+      "| I_max | v_x^cm end (m/s) | nu end | kappa | max Mach | wall (s) |",
+      "| --- " * 23 + "|"]
 for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
-    wall = r.get("run_wall_time_s", r.get("run_wall_time"))
     L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {r.get('run_status', '?')} "
-             f"| {fmt(r['t_end'])} | {'yes' if r['dilating'] else 'no'} | {fmt(r.get('p_f0_absmax'), 3)} "
-             f"| {fmt(r['tan_psi_max'], 3)} "
-             f"| {fmt(r['t_trig'], 3)} | {after_trigger(r)} | {fmt(r['nu_trig'])} | {fmt(r['eps_zx_trig'], 3)} "
-             f"| {fmt(r['R_mean'], 3)} | {fmt(r['t_c'], 3)} | {fmt(r['vx_cm_end'], 3)} "
-             f"| {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} | {fmt(r.get('max_mach'), 3)} "
-             f"| {fmt(wall, 3)} |")
-L += ["", "max abs p_f(0): largest excess pore pressure magnitude at the base over the run; "
-      "tan psi+: peak of the median-filtered dilatancy; after t_trig: 'flows' when the shear rate "
-      "after the return of psi to zero keeps at least half its median over the creep phase (a failure), "
-      "'arrests' when it does not (the dilatant slip stopped: t_trig then marks its end, not a "
-      "failure; postproc.observables.trigger_time); max Mach: the fluid solver's maximum "
-      "over the run (run.json); – = not available.", ""]
+             f"| {fmt(r['t_end'])} | {r['regime']} | {fails(r)} | {fmt(r['tan_psi_plus'], 3)} "
+             f"| {fmt(r['t_trig'], 3)} | {fmt(r['eps_zx_trig'], 3)} | {fmt(r['nu_trig'])} "
+             f"| {fmt(r['t_fail'], 3)} | {fmt(r['eps_zx_fail'], 3)} | {fmt(r['nu_fail'])} "
+             f"| {fmt(r['R_mean'], 3)} | {fmt(r['t_c'], 3)} | {fmt(r.get('p_f0_absmax'), 3)} | {fmt(r['I_max'], 2)} "
+             f"| {fmt(r['vx_cm_end'], 3)} | {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} "
+             f"| {fmt(r.get('max_mach'), 3)} | {fmt(r.get('run_wall_time_s'), 3)} |")
+L += ["", "regime: the creep regime of the early window after the tilt transient (dense: dilates under "
+      "suction; loose: contracts, p_f(0) > 0; neutral; rest); outcome: whether the bed flows on to the end "
+      "of the record (fails), stops (arrests) or the record is too short to say; t_trig: the paper's "
+      "trigger, the first return of the filtered dilatancy to zero with the bed then failing; t_fail: the "
+      "release of the suction (p_f(0) changes sign) once the bed has stopped dilating (postproc/failure.py "
+      "documents each rule and window); I_max: the largest inertial number at mid-height over the creep "
+      "window (Eq. 6); max Mach: the fluid solver's maximum over the run (run.json); – = not available.", ""]
+
+# the paper's own time scales (postproc.paper) next to each run's
+ref = consts.get(wfutil.ref_backend(cfg), {})
+a_, ns_, e_ = (ref.get(k, {}).get("value") for k in ("a", "nu_star", "eps_zx_trig_mean"))
+tp_paper = a_ * (PAPER["nu_0"] - ns_) if a_ is not None and ns_ is not None else float("nan")
+L += ["## Time scales: the paper's model with the paper's numbers, and the runs", "",
+      f"The paper's parameters (c = {PAPER['c_kc']:g}, eta = {PAPER['eta']:g} Pa s, H_s = {PAPER['H_s_d']:g} d, "
+      f"nu_0 = {PAPER['nu_0']:g}, theta = {PAPER['theta_deg']:g} deg) in its Eq. 30, and Eq. 35 with this "
+      "report's a, nu* and mean failure strain; the paper reports failure at "
+      f"t ~ {PAPER['t_fail_reported_s']:g} s. Nothing here is tuned to that number.", "",
+      "| R | t_c (s), Eq. 30 | t_trig (s), Eq. 35 | change of nu by the reported failure time (Eq. 23 rate) |",
+      "| --- | --- | --- | --- |"]
+for row in paper.time_scales(tp_paper, e_ if e_ is not None else float("nan")):
+    L.append(f"| {fmt(row['R'])} | {fmt(row['t_c'], 3)} | {fmt(row['t_trig_eq35'], 3)} | {fmt(row['dnu_at_reported'], 2)} |")
+L += ["", "Per run (dense runs): t_c from Eq. 30 with the run's <R>, the trigger Eq. 35 predicts from it "
+      "(t_c a (nu_0 - nu*) <eps_zx^trig>), the measured t_trig, and Eq. 23's check: the measured creep mean "
+      "of p_f(0) over the one Eq. 23 gives for the measured creep means of nu and eps_dot_zz.", "",
+      "| backend | nu_0 | theta (deg) | eta (Pa s) | t_c (s) | t_trig Eq. 35 (s) | t_trig measured (s) "
+      "| p_f(0) creep mean (Pa) | p_f(0) Eq. 23 (Pa) | measured / Eq. 23 |", "| --- " * 10 + "|"]
+for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
+    if r["regime"] != "dense":
+        continue
+    pred = (r["t_c"] * a_ * (r["nu_0"] - ns_) * e_ if None not in (a_, ns_, e_) and wfutil.is_finite(r["t_c"])
+            else None)
+    L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {fmt(r.get('run_eta'), 3)} "
+             f"| {fmt(r['t_c'], 3)} | {fmt(pred, 3)} | {fmt(r['t_trig'], 3)} | {fmt(r['p_f0_creep'], 3)} "
+             f"| {fmt(r['p_f0_eq23'], 3)} | {fmt(r['eq23_ratio'], 3)} |")
+L += [""]
 
 n_ok = sum(f["status"] == "ok" for f in figs)
 L += ["## Figures", "", f"{n_ok} of {len(figs)} made from the data; the others are labelled "

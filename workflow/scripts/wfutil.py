@@ -23,6 +23,13 @@ IMPLEMENTED_BACKENDS = ("yade", "liggghts", "openfoam")
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 
 
+def repose_angle(rep: dict) -> float:
+    """theta_r of a repose.json for Eqs. 41/42: the material's stop angle (theta_stop_deg)
+    when the dry tilting test measured one, else its theta_r_deg."""
+    v = rep.get("theta_stop_deg")
+    return float(v) if v is not None and is_finite(v) else float(rep["theta_r_deg"])
+
+
 class ConfigError(ValueError):
     """A config value the workflow refuses, with the config path in the message."""
 
@@ -156,11 +163,11 @@ FIGURES = {
     "06": ("p_f(z=0,t) and tan psi(t), trigger marked", "main", ""),
     "07": ("v_x^cm, nu, p_f(0) vs t for every theta at the dense nu_0", "dense_all", ""),
     "08": ("t_trig and nu_trig/nu_0 vs nu_0 per theta with model lines", "all", ""),
-    "09": ("v_x^cm vs eps_zx, failure strain marked", "main", ""),
+    "09": ("v_x^cm vs eps_zx per theta, failure strain marked", "all", ""),
     "10": ("v_x(z,t) and p_f(z,t) at several heights, dense bed, theta_main", "dense_main", ""),
     "11": ("creep-averaged <v_x>(z), <v_z>(z) with std bars, every theta", "dense_all", ""),
     "12": ("creep-averaged <p_f>(z) and <tan psi>(z) with Eq. 23", "dense_all", ""),
-    "13": ("tan psi+ vs nu_0 with the linear fit (Eq. 13)", "main", ""),
+    "13": ("tan psi+ vs nu_0 with the linear fit (Eq. 13), the report's run set", "all", ""),
     "14": ("tan theta/<R> vs nu_0 per theta (Eq. 28)", "all", ""),
     "15": ("nu/nu_0 vs t/t_c (Eq. 32)", "main", ""),
     "16": ("eps_zz vs t/t_c (Eq. 34)", "main", ""),
