@@ -52,7 +52,9 @@ def test_every_figure_and_the_report_exist(built):
     assert "PLACEHOLDER" in rep and "## Fitted constants" in rep and "## Runs" in rep
     for sym in ("| a |", "| nu* |", "| s |", "| theta_r (deg) |", "| <eps_zx^trig> |", "| nu_c |"):
         assert sym in rep, sym
-    assert rep.count("| yade | 0.") == 8
+    runs_table = rep.split("## Runs")[1].split("\n## ")[0]
+    assert runs_table.count("| yade | 0.") == 8
+    assert "## Time scales" in rep and "| 1.1 |" in rep          # the paper's Eq. 30 at R = 1.1, 1.2
     for log in ("report.log", "analysis/yade/constants.log", "figures/fig13.log"):
         assert os.path.exists(os.path.join(tree, "logs", prof, log))
 
@@ -62,7 +64,9 @@ def test_fitted_constants_recover_the_synthetic_truth(built):
                                     "constants.json")))["constants"]
     # synthetic.creep_history: nu* = 0.585; runs at 26 deg: 0.57 (loose), 0.59, 0.61, 0.63
     assert abs(c["nu_star"]["value"] - 0.585) < 0.02
-    assert c["nu_transition"]["value"] == pytest.approx(0.58)
+    # 0.57 contracts (loose), 0.61 and 0.63 dilate (dense); 0.59's tan psi+ (0.01) is at the
+    # regime's noise threshold, so nu_c lies between 0.57 and 0.61
+    assert 0.57 < c["nu_transition"]["value"] < 0.61
     assert c["eps_zx_trig_mean"]["value"] > 0
     assert c["s"]["value"] is not None and c["theta_r_deg"]["value"] is not None
     # dense runs creep so that <R> follows Eq. 42 with s = 0.5, theta_r = 20 deg

@@ -87,7 +87,7 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
         for b in config["backends"]:
             d = os.path.join(tree, wfutil.run_dir(prof, b, n, th))
             meta = synthetic.base_meta(nu_0=float(n), theta_deg=float(th), L=L, H=H, backend=b,
-                                       kappa=2.0e4, wall_time_s=1.0)
+                                       kappa=2.0e4, wall_time_s=1.0, eta=0.0025)   # as synthetic.make_grid
             hist = None
             if float(n) > synthetic.EQ42_TRUTH["nu_star"]:   # <R> follows Eq. 42 (known s, theta_r)
                 g = synthetic.gdot_for_R(meta, synthetic.R_truth(float(th), float(n)), t_end, dt)
