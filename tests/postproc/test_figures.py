@@ -79,8 +79,14 @@ def test_fig13_fit(runs, tmp_path):
 def test_fig04_maps(runs, tmp_path):
     from postproc.figures import fig04
     tab = _check_files(fig04.make(runs[0], runs[-1], str(tmp_path / "fig04")))
-    assert set(tab["quantity"]) == {"vx", "p_f"}
+    assert set(tab["quantity"]) == {"vx", "p_f", "h_surface", "t_trig", "t_fail"}
     assert tab["series"].nunique() == 2
+    # p_f on the fluid layers up to the top of the fluid, above the bed (H_s = 25 d)
+    pf = tab[tab.quantity == "p_f"]
+    assert pf["z"].max() > runs[-1].meta["H_s"] + 5 * runs[-1].d
+    # the dense bed's trigger line is drawn, the loose bed has none
+    tt = tab[tab.quantity == "t_trig"].set_index("series")["t"]
+    assert np.isfinite(tt["nu0=0.630"]) and np.isnan(tt["nu0=0.570"])
 
 
 def test_fig09_fig15_fig16(runs, tmp_path):
