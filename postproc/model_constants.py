@@ -35,13 +35,15 @@ from . import fits
 __all__ = ["fit_constants"]
 
 
-def fit_constants(tab: pd.DataFrame, theta_r_deg=None, theta_main: float | None = None) -> dict:
-    """See the module docstring. theta_r_deg: measured angles of repose (list, may be empty)."""
+def fit_constants(tab: pd.DataFrame, theta_r_deg=None, theta_main: float | None = None,
+                  theta_r_method: str = "stop angle of the dry tilting tests (repose.py), mean over beds") -> dict:
+    """See the module docstring. theta_r_deg: measured angles of repose (list, may be empty);
+    theta_r_method: what they are (the report shows it)."""
     with np.errstate(divide="ignore", invalid="ignore"):   # 2-point fits: rss/0 in fits.fit_linear
-        return _fit(tab, list(theta_r_deg or []), theta_main)
+        return _fit(tab, list(theta_r_deg or []), theta_main, theta_r_method)
 
 
-def _fit(tab, rep, theta_main):
+def _fit(tab, rep, theta_main, theta_r_method):
     C = {}
 
     def const(name, value=None, err=None, n=0, method="", note=""):
@@ -98,7 +100,7 @@ def _fit(tab, rep, theta_main):
     theta_r = float(np.mean(rep)) if rep else None
     if rep:
         const("theta_r_deg", theta_r, float(np.std(rep, ddof=1) / np.sqrt(len(rep))) if len(rep) > 1 else None,
-              len(rep), "stop angle of the dry tilting tests (repose.py), mean over beds")
+              len(rep), theta_r_method)
     ths = sorted(mu)
     if len(ths) >= (1 if rep else 2):      # theta_r given: one free parameter (s)
         f = fits.fit_mu_star_theta(ths, [mu[t] for t in ths], theta_r)

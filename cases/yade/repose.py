@@ -1,4 +1,5 @@
-"""Dry tilting test: the angle of repose theta_r of a bed (SPEC section 7, Eq. 41/42).
+"""Dry tilting test: the start angle of a bed and the stop angle of the material (the
+angle of repose theta_r of Eqs. 41/42).
 
 The bed (common bed format) is loaded without fluid, with the contact law of the run
 profile, and the gravity is rotated in steps of `repose_step_deg`, starting at
@@ -7,8 +8,19 @@ when the mean speed of the mobile grains over the last quarter of the hold excee
 `repose_v_flow` sqrt(g d) and is not slowing down (a bed that only settles after a step
 slows down: creep after an increment decays within a few sqrt(d/g) ~ 8 ms; a hold that
 ends above v_flow but slowing is extended by quarters until it stops or stops slowing).
-theta_r is the mid-point between the last angle at rest and the first flowing angle,
-with half the step as its uncertainty. Dry: grains carry their full weight (the angle
+
+1. Start angle (of this bed, its packing and history): the mid-point between the last
+   angle at rest and the first flowing angle, half the step as its uncertainty
+   (theta_start_deg, theta_start_err_deg).
+2. Stop angle (of the material: a flowing bed has forgotten its preparation), with
+   `repose_stop` true (default): the flowing bed is tilted `repose_stop_overshoot_deg`
+   above its start angle and held `repose_stop_develop_s` so that the flow develops, then
+   the slope is lowered by `repose_step_deg` per hold until the bed stops (the last quarter
+   of a hold below v_flow). theta_stop_deg is the mid-point between the last flowing and
+   the first stopped angle (half the step as its uncertainty); null when the bed still
+   flows at `repose_stop_min_deg`.
+theta_r_deg, the angle Eqs. 41/42 use, is the stop angle when it was measured, else the
+start angle (``theta_r_from`` says which). Dry: grains carry their full weight (the angle
 of repose of rigid frictional grains does not depend on g; the immersed runs use the
 buoyant weight). Before the first tilt the bed is relaxed, untilted, under this contact
 law (demscene.relax), so that no stored overlap kicks the grains.
@@ -46,9 +58,12 @@ args = ap.parse_args(sys.argv[1:])
 import runparams  # noqa: E402
 
 TILT = {"repose_start_deg": 10.0, "repose_step_deg": 1.0, "repose_max_deg": 40.0, "repose_hold_s": 0.1,
-        "repose_v_flow": 0.01}
+        "repose_v_flow": 0.01, "repose_stop": True, "repose_stop_overshoot_deg": 2.0,
+        "repose_stop_develop_s": 0.2, "repose_stop_min_deg": 0.0}
 TILT_RANGES = {"repose_start_deg": (0, 45, True), "repose_step_deg": (0, 10, False),
-               "repose_max_deg": (0, 60, False), "repose_hold_s": (0, 100, False), "repose_v_flow": (0, 1, False)}
+               "repose_max_deg": (0, 60, False), "repose_hold_s": (0, 100, False), "repose_v_flow": (0, 1, False),
+               "repose_stop_overshoot_deg": (0, 20, True), "repose_stop_develop_s": (0, 100, True),
+               "repose_stop_min_deg": (0, 45, True)}
 P = runparams.load(args.profile, args.set, die, extra=TILT, ranges=TILT_RANGES)
 if P["repose_max_deg"] <= P["repose_start_deg"]:
     die(f"repose_max_deg = {P['repose_max_deg']} must be > repose_start_deg = {P['repose_start_deg']}")
@@ -127,6 +142,30 @@ if theta_flow is None:
 if theta_rest is None:
     die(f"the bed already flows at repose_start_deg = {P['repose_start_deg']} deg: lower it")
 
+# 2. stop angle: develop the flow above the start angle, then lower the slope until it stops
+theta_still, theta_stopped, stop_history = None, None, []
+if P["repose_stop"]:
+    theta = round(theta_flow + P["repose_stop_overshoot_deg"], 9)
+    th = math.radians(theta)
+    newton.gravity = (P["g"] * math.sin(th), 0.0, -P["g"] * math.cos(th))
+    O.run(max(1, int(round(P["repose_stop_develop_s"] / O.dt))), True)
+    stop_history.append({"theta_deg": theta, "develop_s": P["repose_stop_develop_s"], "mean_speed": mean_speed(),
+                         "t": O.time})
+    print(f"repose: flow developed at {theta:.2f} deg for {P['repose_stop_develop_s']} s, mean speed "
+          f"{mean_speed():.2e} m/s", flush=True)
+    while theta >= P["repose_stop_min_deg"] - 1e-9:
+        q = hold(theta)
+        stopped = q[-1] < v_flow
+        stop_history.append({"theta_deg": theta, "mean_speed_quarters": q, "flows": not stopped, "t": O.time})
+        print(f"repose: lowering, theta = {theta:.2f} deg, mean speed by quarter {', '.join(f'{v:.2e}' for v in q)}"
+              f" m/s -> {'stopped' if stopped else 'flows'}, wall {time.time() - t0:.0f} s", flush=True)
+        if stopped:
+            theta_stopped = theta
+            break
+        theta_still = theta
+        theta = round(theta - P["repose_step_deg"], 9)
+stop_ok = theta_stopped is not None and theta_still is not None
+
 try:
     commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
                             text=True).stdout.strip() or "unknown"
@@ -134,15 +173,27 @@ except OSError:
     commit = "unknown"
 res = {
     "status": "done", "bed": str(args.bed), "profile": args.profile, "nu_0": meta["nu_0"],
-    "theta_r_deg": 0.5 * (theta_rest + theta_flow), "theta_r_err_deg": 0.5 * (theta_flow - theta_rest),
+    "theta_start_deg": 0.5 * (theta_rest + theta_flow), "theta_start_err_deg": 0.5 * (theta_flow - theta_rest),
     "theta_rest_deg": theta_rest, "theta_flow_deg": theta_flow, "v_flow": v_flow,
+    "theta_stop_deg": 0.5 * (theta_still + theta_stopped) if stop_ok else None,
+    "theta_stop_err_deg": 0.5 * (theta_still - theta_stopped) if stop_ok else None,
+    "theta_still_flowing_deg": theta_still, "theta_stopped_deg": theta_stopped,
+    "stop_note": "" if stop_ok else ("repose_stop is false" if not P["repose_stop"] else
+                                     "the flow stopped at the first lowered angle (raise repose_stop_overshoot_deg)"
+                                     if theta_stopped is not None else
+                                     f"still flowing at repose_stop_min_deg = {P['repose_stop_min_deg']} deg"),
     "criterion": "mean speed of mobile grains over the last quarter of the hold > repose_v_flow sqrt(g d) "
                  "and not smaller than over the quarter before (holds ending above v_flow but slowing down "
                  "are extended by up to 8 quarters)",
-    "history": history, "parameters": P, "dry": True,
+    "history": history, "stop_history": stop_history, "parameters": P, "dry": True,
     "pre_relaxation": {"steps": relax_steps, "unbalanced": relax_ub},
     "versions": {"yade": yade_config.version, "git_commit": commit}, "wall_time_s": time.time() - t0,
 }
+res |= ({"theta_r_deg": res["theta_stop_deg"], "theta_r_err_deg": res["theta_stop_err_deg"], "theta_r_from": "stop"}
+        if stop_ok else
+        {"theta_r_deg": res["theta_start_deg"], "theta_r_err_deg": res["theta_start_err_deg"], "theta_r_from": "start"})
 out.mkdir(parents=True, exist_ok=True)
 bedio.write_json(out / "repose.json", res)
-print(f"repose: theta_r = {res['theta_r_deg']:.2f} +- {res['theta_r_err_deg']:.2f} deg ({out / 'repose.json'})")
+print(f"repose: start angle {res['theta_start_deg']:.2f} +- {res['theta_start_err_deg']:.2f} deg, stop angle "
+      + (f"{res['theta_stop_deg']:.2f} +- {res['theta_stop_err_deg']:.2f} deg" if stop_ok else f"n/a ({res['stop_note']})")
+      + f"; theta_r = {res['theta_r_deg']:.2f} deg ({res['theta_r_from']}) ({out / 'repose.json'})")

@@ -18,6 +18,7 @@ import subprocess
 from pathlib import Path
 
 import bedio
+import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "cases" / "yade" / "repose.py"
@@ -62,3 +63,45 @@ def test_bad_tilting_parameters_write_nothing(tmp_path):
     p = run(["--bed", tmp_path / "nope.parquet", "--out", tmp_path / "rep"])
     assert p.returncode != 0 and "no such bed file" in p.stderr
     assert not (tmp_path / "rep").exists()
+
+
+def test_pocket_stop_angle_fields(tmp_path):
+    """The stop-angle protocol's contract on the pocket: after the ball rolls out (start angle
+    19.5 deg) it rolls on the base, so whether and where it stops is not the test; the result
+    must either be a bracket below the developed angle (theta_r from the stop angle) or a
+    null stop angle with the reason, theta_r then the start angle."""
+    bed = pocket_bed(tmp_path)
+    p = run(["--bed", bed, "--profile", "smoke", "--out", tmp_path / "rep", "--set", "repose_start_deg=17",
+             "--set", "repose_hold_s=0.05", "--set", "repose_stop_develop_s=0.05", "--set", "repose_stop_min_deg=10"])
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    res = json.loads((tmp_path / "rep" / "repose.json").read_text())
+    assert res["theta_start_deg"] == 19.5 and res["stop_history"]
+    if res["theta_stop_deg"] is None:
+        assert res["stop_note"] and res["theta_r_from"] == "start" and res["theta_r_deg"] == 19.5
+    else:
+        assert res["theta_r_from"] == "stop" and res["theta_r_deg"] == res["theta_stop_deg"]
+        assert res["theta_stopped_deg"] < res["theta_still_flowing_deg"] <= 19.5 + 2.0 + 1e-9
+    p = run(["--bed", bed, "--profile", "smoke", "--out", tmp_path / "rep2", "--set", "repose_start_deg=17",
+             "--set", "repose_stop=false"])
+    res = json.loads((tmp_path / "rep2" / "repose.json").read_text())
+    assert res["theta_stop_deg"] is None and res["stop_note"] == "repose_stop is false"
+    assert res["theta_r_deg"] == res["theta_start_deg"] == 19.5 and res["stop_history"] == []
+
+
+@pytest.mark.slow
+def test_granular_bed_stops_below_its_start_angle(tmp_path):
+    """A prepared smoke bed (nu_0 0.60, seed 3) tilted until it flows, the flow developed 2 deg
+    above, then lowered: it stops (a stop angle is measured), at an angle below its start angle
+    (the hysteresis of frictional grains: a bed at rest holds a steeper slope than a flow needs)
+    and above 10 deg (mu_s = 0.4 spheres without rolling resistance flow down to ~20 deg)."""
+    prep = subprocess.run(["yade", "-n", "-x", str(ROOT / "cases" / "yade" / "prepare.py"), "--profile", "smoke",
+                           "--out", tmp_path / "beds", "--nu0", "0.60", "--seed", "3"],
+                          capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert prep.returncode == 0, prep.stderr[-2000:]
+    bed = tmp_path / "beds" / f"{bedio.bed_stem(0.60)}.parquet"
+    p = run(["--bed", bed, "--profile", "smoke", "--out", tmp_path / "rep", "--set", "repose_start_deg=16"])
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    res = json.loads((tmp_path / "rep" / "repose.json").read_text())
+    assert res["theta_stop_deg"] is not None, res["stop_note"]
+    assert 10.0 < res["theta_stop_deg"] < res["theta_start_deg"], (res["theta_stop_deg"], res["theta_start_deg"])
+    assert res["theta_r_deg"] == res["theta_stop_deg"]

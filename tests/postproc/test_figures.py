@@ -287,7 +287,14 @@ def test_fig20_theta_series(grid, tmp_path):
     for th in THETAS:
         a = tab[tab.series == f"theta={th:g}"]["y"].to_numpy()
         assert len(a) > 30 and a[-1] > a[0] + 0.2            # synthetic: anisotropy grows
+        # a_c0: the first contact sample after the tilt transient (20 ms: the sample at 20 ms)
+        a0 = tab[tab.series == f"theta={th:g}:a_c0"]["y"].iloc[0]
+        assert a0 == pytest.approx(a[2])
     assert tab.series.str.endswith(":failure").sum() == 3
+    b = tab[tab.series == "a_c0"]
+    np.testing.assert_allclose(b["x"], np.tan(np.deg2rad(THETAS)))
+    f = tab[tab.series == "Eq40_fit"]
+    np.testing.assert_allclose(f["y"], f["k1"] * f["x"] + f["k0"], rtol=1e-12)
 
 
 def test_fig21_recovers_s_and_theta_r(grid, tmp_path):

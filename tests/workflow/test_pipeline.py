@@ -55,6 +55,8 @@ def test_every_figure_and_the_report_exist(built):
     runs_table = rep.split("## Runs")[1].split("\n## ")[0]
     assert runs_table.count("| yade | 0.") == 8
     assert "## Time scales" in rep and "| 1.1 |" in rep          # the paper's Eq. 30 at R = 1.1, 1.2
+    # start angles per bed and the stop angle, reported separately; Eqs. 41/42 use the stop angle
+    assert "## Angle of repose" in rep and "| 20 ± 0.5 |" in rep
     for log in ("report.log", "analysis/yade/constants.log", "figures/fig13.log"):
         assert os.path.exists(os.path.join(tree, "logs", prof, log))
 

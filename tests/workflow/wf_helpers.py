@@ -100,8 +100,10 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
             os.makedirs(d, exist_ok=True)
             p = os.path.join(d, "repose.json")
             with open(p, "w") as fh:
-                json.dump({"status": "done", "nu_0": float(n), "theta_r_deg": synthetic.EQ42_TRUTH["theta_r_deg"],
-                           "theta_r_err_deg": 0.5, "synthetic": True}, fh)
+                tr = synthetic.EQ42_TRUTH["theta_r_deg"]   # the stop angle; start angles per bed above it
+                json.dump({"status": "done", "nu_0": float(n), "theta_start_deg": tr + 5 + 10 * (float(n) - 0.6),
+                           "theta_start_err_deg": 0.5, "theta_stop_deg": tr, "theta_stop_err_deg": 0.5,
+                           "theta_r_deg": tr, "theta_r_err_deg": 0.5, "theta_r_from": "stop", "synthetic": True}, fh)
             paths_run.append(p)
     t0 = 1.7e9
     for p in paths_bed:

@@ -98,6 +98,22 @@ L += ["", "regime: the creep regime of the early window after the tilt transient
       "documents each rule and window); I_max: the largest inertial number at mid-height over the creep "
       "window (Eq. 6); max Mach: the fluid solver's maximum over the run (run.json); – = not available.", ""]
 
+reps = [json.load(open(p)) for p in getattr(smk.input, "repose", [])]
+if reps:
+    L += ["## Angle of repose (dry tilting tests)", "",
+          "Start angle: the slope at which the prepared bed starts to flow (a property of the bed and its "
+          "preparation). Stop angle: the slope at which the flowing bed stops as the slope is lowered (a property "
+          "of the material); Eqs. 41/42 use the stop angle as theta_r (cases/yade/repose.py).", "",
+          "| bed nu_0 | start angle (deg) | stop angle (deg) |", "| --- | --- | --- |"]
+    for r in sorted(reps, key=lambda r: r["nu_0"]):
+        st = r.get("theta_start_deg", r["theta_r_deg"])
+        ste = r.get("theta_start_err_deg", r.get("theta_r_err_deg"))
+        sp = r.get("theta_stop_deg")
+        L.append(f"| {fmt(r['nu_0'])} | {fmt(st, 3)} ± {fmt(ste, 2)} | "
+                 + (f"{fmt(sp, 3)} ± {fmt(r.get('theta_stop_err_deg'), 2)}" if wfutil.is_finite(sp)
+                    else f"– ({r.get('stop_note', 'not measured')})") + " |")
+    L += [""]
+
 # the paper's own time scales (postproc.paper) next to each run's
 ref = consts.get(wfutil.ref_backend(cfg), {})
 a_, ns_, e_ = (ref.get(k, {}).get("value") for k in ("a", "nu_star", "eps_zx_trig_mean"))

@@ -25,9 +25,9 @@ RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.p
 
 def repose_angle(rep: dict) -> float:
     """theta_r of a repose.json for Eqs. 41/42: the material's stop angle (theta_stop_deg)
-    when the dry tilting test measured one, else its theta_r_deg."""
+    when the dry tilting test measured one, else its start angle."""
     v = rep.get("theta_stop_deg")
-    return float(v) if v is not None and is_finite(v) else float(rep["theta_r_deg"])
+    return float(v) if is_finite(v) else float(rep.get("theta_start_deg", rep["theta_r_deg"]))
 
 
 class ConfigError(ValueError):
