@@ -111,11 +111,20 @@ work = out / "work"           # data file, input scripts, sample files, logs of 
 resume = args.resume and (ckpt / "state.json").exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
+import runident  # noqa: E402  (cases/yade/runident.py: run identity, folder lock)
+
+ident = runident.identity(bed, meta, P, "liggghts", args.profile, args.theta)
+runident.lock_folder(out, die)           # one writer per run folder; every input is checked above
+if resume:
+    diffs = runident.differences(ckpt, ident)
+    if diffs:
+        runident.refuse_mismatch("avalanche.py", ckpt, diffs)
 if not resume:
     for f in (ckpt, work):
         if f.exists():
             shutil.rmtree(f)   # a stale attempt
-out.mkdir(parents=True, exist_ok=True)
+    runident.clear_stale_outputs(out)
+    runident.write_identity(ckpt, ident)
 ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
 state = json.loads((ckpt / "state.json").read_text()) if resume else {"step": 0, "wall": 0.0, "segments": 0,

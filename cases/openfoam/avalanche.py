@@ -438,12 +438,20 @@ def main(argv=None):
     resume = args.resume and (case / "constant" / "ready").exists()
     if args.resume and not resume:
         print(f"avalanche.py: nothing to resume in {case}, starting from the bed", file=sys.stderr)
-    out.mkdir(parents=True, exist_ok=True)
+    import runident  # cases/yade/runident.py: run identity, folder lock
+    ident = runident.identity(grains, meta, P, "openfoam", args.profile, args.theta)
+    runident.lock_folder(out, die)               # one writer per run folder; every input is checked above
+    if resume:
+        diffs = runident.differences(case, ident)
+        if diffs:
+            runident.refuse_mismatch("avalanche.py", case, diffs)
     for f in ("run.json",):                      # a previous run's marker of completion
         (out / f).unlink(missing_ok=True)
     if not resume:
         if case.exists():
             shutil.rmtree(case)
+        runident.clear_stale_outputs(out)
+        runident.write_identity(case, ident)
     n_end, w = write_case(case, P, grains, meta, mesh, theta, cp, dt)
     print(f"avalanche.py: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains, tile {P['tile']}), "
           f"theta = {args.theta} deg, profile {args.profile}, mesh {mesh['nx']}x{mesh['ny']}x{mesh['nz']}, "

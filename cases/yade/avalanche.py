@@ -14,8 +14,12 @@ Parameters: cases/yade/run_profiles/<profile>.yaml (paper = SPEC values; quick, 
 = documented scalings), overridden by --set key=value. Checkpoints (scene + fluid +
 samples so far) are written every checkpoint_wall_s wall seconds into DIR/checkpoint/,
 at an iteration where a fluid step starts, so a resumed run repeats the uninterrupted
-one. Outputs are written atomically (temporary file + rename), run.json last: a folder
-without run.json (status done) is not a finished run.
+one. --resume refuses (exit 65, one line naming what differs) a checkpoint written for
+another bed, backend, theta or physics parameter (cases/yade/runident.py: t_end, intervals
+and threads may change). One process at a time writes DIR (a lock on DIR/.lock). Outputs are
+written atomically (temporary file + rename), run.json last: a folder without run.json
+(status done) is not a finished run; a run started from the bed removes an earlier attempt's
+outputs first.
 
 Conventions of the raw output (postproc/README.md): positions unwrapped in x, y; contact
 normal n from grain 1 to grain 2; fn > 0 repulsive; (fn n + ft) is the force of grain 1
@@ -67,9 +71,12 @@ from yade import config as yade_config  # noqa: E402
 from yade import runtime as yade_runtime  # noqa: E402
 from yade.wrapper import *  # noqa: E402,F401,F403
 
+import runident  # noqa: E402
+
 O.periodic = True
 out = Path(args.out)
 ckpt = out / "checkpoint"
+ident = runident.identity(bed, meta, P, "yade", args.profile, args.theta)
 # A checkpoint is committed by writing state.json last (atomically); it names the scene
 # and fluid files of that checkpoint and the number of sample parts written before it.
 resume = args.resume and (ckpt / "state.json").exists()
@@ -77,6 +84,10 @@ if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
 if resume:
+    runident.lock_folder(out, die)   # one writer per run folder, before anything in it is touched
+    diffs = runident.differences(ckpt, ident)
+    if diffs:
+        runident.refuse_mismatch("avalanche.py", ckpt, diffs)
     state = json.loads((ckpt / "state.json").read_text())
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
         if int(part.name.split(".")[1]) >= state["parts"]:
@@ -242,10 +253,13 @@ def sampler():
 
 start_frac = O.time / P["t_end"]
 start_time = O.time
-if not resume and ckpt.exists():      # a stale checkpoint of an earlier attempt
-    import shutil
-    shutil.rmtree(ckpt)
-out.mkdir(parents=True, exist_ok=True)
+if not resume:                        # every input checked: take the folder, clear an earlier attempt
+    runident.lock_folder(out, die)
+    if ckpt.exists():
+        import shutil
+        shutil.rmtree(ckpt)
+    runident.clear_stale_outputs(out)
+    runident.write_identity(ckpt, ident)
 try:
     commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
                             text=True).stdout.strip() or "unknown"

@@ -30,18 +30,27 @@ def known_profiles():
     return sorted(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
 
 
+INT_KEYS = ("threads",)      # parameters that must be whole numbers
+
+
 def _convert(k, old, v, die):
-    new = yaml.safe_load(v)
+    """--set value v of parameter k, whose profile value is `old`: booleans only as true/false,
+    numbers finite (1e400 is refused, not taken as inf), INT_KEYS whole numbers."""
     if isinstance(old, bool):
-        return str(new).lower() in ("1", "true", "yes", "on")
+        if v.strip().lower() not in ("true", "false"):
+            die(f"--set {k}={v}: {k} must be true or false")
+        return v.strip().lower() == "true"
     if isinstance(old, (int, float)):
         try:
-            new = float(new)
+            new = float(v)
         except (TypeError, ValueError):
             die(f"--set {k}={v}: {k} must be a number")
-        if isinstance(old, int) and new.is_integer():
-            new = int(new)
-    return new
+        if not math.isfinite(new):
+            die(f"--set {k}={v}: {k} must be a finite number")
+        if k in INT_KEYS and not new.is_integer():
+            die(f"--set {k}={v}: {k} must be a whole number")
+        return int(new) if isinstance(old, int) and new.is_integer() else new
+    return yaml.safe_load(v)
 
 
 def load(profile, sets, die, extra=None, ranges=None):
@@ -61,7 +70,7 @@ def load(profile, sets, die, extra=None, ranges=None):
         P[k] = _convert(k, P[k], v, die)
     for k, (lo, hi, incl) in {**RANGES, **(ranges or {})}.items():
         v = P[k]
-        if not (isinstance(v, (int, float)) and not isinstance(v, bool)
+        if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
                 and (v >= lo if incl else v > lo) and v <= hi):
             die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
     if P["collision"] not in ("TRT", "BGK"):

@@ -83,3 +83,45 @@ def test_run_backend_checks(tmp_path, monkeypatch):
     for backend in ("yade", "liggghts"):
         argv = run_backend.backend_argv(backend, "b.parquet", "quick", "26", "o", False)
         assert argv[-2:] == ["--set", "threads=3"], argv
+
+
+MISMATCH = r'''
+import json, os, sys
+a = sys.argv
+out = a[a.index("--out") + 1]
+with open(os.path.join(out, "calls.txt"), "a") as fh:
+    fh.write(" ".join(a[4:]) + "\n")
+if "--resume" in a:                           # the checkpoint is another run's: refuse (runident)
+    print("avalanche.py: error: --resume: the checkpoint belongs to another run: eta: ...", file=sys.stderr)
+    sys.exit(65)
+for f in ("grains.parquet", "contacts.parquet", "fluid_profiles.parquet"):
+    open(os.path.join(out, f), "w").write("data")
+json.dump({"status": "done"}, open(os.path.join(out, "run.json"), "w"))
+'''
+
+
+def test_a_checkpoint_of_another_run_is_not_resumed(tmp_path):
+    """The driver refuses a checkpoint of another run with exit status 65 (another bed, theta
+    or physics parameter: cases/yade/runident.py); run_backend then starts the run from the
+    bed instead of failing or, worse, finishing the old run under the new name. Any other
+    failure of a resumed run is reported as it is (no retry)."""
+    out = tmp_path / "run"
+    (out / "checkpoint").mkdir(parents=True)
+    (out / "checkpoint" / "state.json").write_text("{}")
+    fake = tmp_path / "fake_yade.py"
+    fake.write_text(MISMATCH)
+    env = dict(os.environ, IMMERSED_YADE=f"{sys.executable} {fake}")
+    import subprocess
+    p = subprocess.run([sys.executable, run_backend.__file__, "--backend", "yade", "--bed", "b.parquet",
+                        "--profile", "smoke", "--theta", "26", "--out", str(out)], env=env,
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+    calls = (out / "calls.txt").read_text().splitlines()
+    assert len(calls) == 2 and calls[0].endswith("--resume") and not calls[1].endswith("--resume")
+    assert "belongs to another run: starting from the bed" in p.stdout
+    fake.write_text(MISMATCH.replace("sys.exit(65)", "sys.exit(3)"))
+    (out / "calls.txt").unlink()
+    p = subprocess.run([sys.executable, run_backend.__file__, "--backend", "yade", "--bed", "b.parquet",
+                        "--profile", "smoke", "--theta", "26", "--out", str(out)], env=env,
+                       capture_output=True, text=True)
+    assert p.returncode == 3 and len((out / "calls.txt").read_text().splitlines()) == 1

@@ -86,6 +86,28 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     state = json.loads((b / "checkpoint" / "state.json").read_text())
     assert (b / "checkpoint" / state["scene"]).exists() and 0 < state["t"] < 0.006, "no checkpoint before the kill"
     assert not (b / "run.json").exists()
+    # a checkpoint is resumed only by the run that wrote it (cases/yade/runident.py): another
+    # physics parameter, or another theta, is refused with one line and exit status 65 (the
+    # workflow then starts from the bed); the checkpoint is left as it was
+    for extra, name in ((["--set", "eta=0.03"], "eta"), (["--theta", "27"], "theta_deg")):
+        p = run(bed, b, "--set", "t_end=0.006", "--resume", *extra)
+        errs = [l for l in p.stderr.splitlines() if "error:" in l]
+        assert p.returncode == 65 and len(errs) == 1 and "belongs to another run" in errs[0] and name in errs[0], \
+            p.stderr[-2000:]
+    assert json.loads((b / "checkpoint" / "state.json").read_text()) == state
+    # one writer per run folder: while a run holds its folder, a second writer fails at once (and
+    # writes nothing); the lock of a killed writer is released by the kernel with its process
+    c = tmp_path / "c"
+    cmd_c = [x if x != str(b) else str(c) for x in cmd[:-4]] + ["--set", "t_end=1.0"]
+    proc = subprocess.Popen(cmd_c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    for _ in range(1200):
+        if (c / ".lock").exists() and (c / ".lock").read_text().strip() == str(proc.pid) or proc.poll() is not None:
+            break
+        time.sleep(0.05)
+    p2 = run(bed, c, "--set", "t_end=1.0")
+    assert p2.returncode == 2 and "another process" in p2.stderr and f"pid {proc.pid}" in p2.stderr, p2.stderr[-1000:]
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
     p = run(bed, b, "--set", "t_end=0.006", "--resume")
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     rb = json.loads((b / "run.json").read_text())

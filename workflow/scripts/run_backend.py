@@ -11,7 +11,10 @@ Calls (from the checkout root) the backend's script exactly as its contract says
 entry whose name starts with "checkpoint" (a file, or a non-empty folder). After the
 script returns 0 it checks that the four schema files exist and that run.json says
 "status": "done"; otherwise it exits non-zero (snakemake then deletes the declared
-outputs, never the checkpoints, and the next attempt resumes).
+outputs, never the checkpoints, and the next attempt resumes). A checkpoint that belongs
+to another run (another bed, theta or physics parameter: the driver refuses it with exit
+status 65, cases/yade/runident.py) is not resumed: the run starts again from the bed (the
+driver then removes the old checkpoint and outputs).
 """
 from __future__ import annotations
 
@@ -23,6 +26,7 @@ import subprocess
 import sys
 
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
+CHECKPOINT_MISMATCH = 65     # cases/yade/runident.py: the checkpoint belongs to another run
 
 
 def find_checkpoint(folder: str) -> str | None:
@@ -99,6 +103,11 @@ def main(argv=None) -> int:
     cmd = backend_argv(a.backend, a.bed, a.profile, a.theta, a.out, ck is not None)
     print("run_backend.py: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
     rc = subprocess.call(cmd)
+    if rc == CHECKPOINT_MISMATCH and "--resume" in cmd:
+        print(f"run_backend.py: the checkpoint in {a.out} belongs to another run: starting from the bed", flush=True)
+        cmd = backend_argv(a.backend, a.bed, a.profile, a.theta, a.out, False)
+        print("run_backend.py: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
+        rc = subprocess.call(cmd)
     if rc != 0:
         print(f"run_backend.py: error: backend exited with status {rc}", file=sys.stderr)
         return rc
