@@ -55,3 +55,44 @@ def test_incremental_flagging_matches_full_flagging():
             assert np.array_equal(f.forces(), g.forces()), f"step {it}"
             assert np.array_equal(f.torques(), g.torques()), f"step {it}"
             assert np.array_equal(f.density_field(), g.density_field()), f"step {it}"
+
+
+def test_creeping_spheres_skip_flagging_and_match_full_flagging():
+    """Spheres that move by less than their footprint margin are not re-flagged (a step in
+    which no footprint changes does no flagging work), and the geometry stays that of a fresh
+    full flagging at every step, also when the small moves add up past the margin."""
+    shape = (24, 20, 28)
+    faces = {4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()}
+    rng = np.random.default_rng(11)
+    ns = 25
+    L = np.array(shape, float)
+    r = rng.uniform(2.2, 4.0, ns)
+    pos = np.column_stack([rng.uniform(0, L[0], ns), rng.uniform(0, L[1], ns), rng.uniform(7, L[2] - 7, ns)])
+    pos[0] = [0.3, 0.2, 14.0]  # on the periodic x/y edge
+    creep = rng.normal(0, 0.004, (ns, 3))  # dx per step: a footprint changes every few steps
+    vel = creep * DX / DT
+    f = lbmcore.Fluid(params(shape, 1.0, faces=faces, interpolated_bb=True, average_forces=False))
+    f.set_spheres(pos * DX, r * DX, vel=vel)
+    f.step(1)
+    f.reset_timings()
+    f.set_spheres((pos + 1e-12) * DX, r * DX, vel=vel)  # moved, but far less than any margin
+    f.step(1)
+    assert f.timings()["spheres_reflagged"] == 0
+    f.reset_timings()
+    for it in range(40):
+        pos = pos + creep
+        f.set_spheres(pos * DX, r * DX, vel=vel)
+        f.step(1)
+        g = _fresh(shape, faces, pos * DX, r * DX, vel, None)
+        g.step(1)
+        assert np.array_equal(f.solid_field(), g.solid_field()), f"step {it}"
+        assert f.n_links() == g.n_links(), f"step {it}"
+        if it % 8 == 7:
+            f.set_equilibrium()
+            g.set_equilibrium()
+            f.step(1)
+            g.step(1)
+            assert np.array_equal(f.forces(), g.forces()), f"step {it}"
+            assert np.array_equal(f.torques(), g.torques()), f"step {it}"
+    reflagged = f.timings()["spheres_reflagged"]
+    assert 0 < reflagged < 0.8 * 40 * ns, reflagged

@@ -267,6 +267,7 @@ PYBIND11_MODULE(lbmcore, m) {
         d["kernel"] = t.kernel;
         d["guard"] = t.guard;
         d["steps"] = t.steps;
+        d["spheres_reflagged"] = t.spheres_reflagged;
         return d;
       })
       .def("reset_timings", &Fluid::reset_timings);

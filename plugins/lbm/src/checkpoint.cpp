@@ -300,6 +300,7 @@ void Fluid::load(const std::string& path) {
   bfl_mass_ = std::move(bfl);
   set_body_accel(acc[0], acc[1], acc[2]);
   build_link_masks(L_, link_mask_);
+  reset_flag_reference();  // the owner field loaded is that of flagged_
   geometry_dirty_ = dirty;
 }
 

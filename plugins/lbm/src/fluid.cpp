@@ -180,13 +180,19 @@ void Fluid::build_faces() {
 
 void Fluid::build_kernel() {
   kernel_isa();  // an invalid LBM_ISA is reported here, at setup
+  // the sphere links go into the kernel's sweep, except with a pressure face on x or y (it
+  // must see the links of every layer before the kernel: those of the layers next to a z face
+  // are taken before the faces anyway, fused_layers)
+  bool xy_pressure = false;
+  for (int fidx = 0; fidx < 4; ++fidx) xy_pressure = xy_pressure || p_.faces[fidx].type == FaceType::Pressure;
+  links_in_sweep_ = fused_layers(g_.nz, xy_pressure);
   const bool forced = accel_lat_[0] != 0.0 || accel_lat_[1] != 0.0 || accel_lat_[2] != 0.0;
   ForcingGuo fg;
   fg.ax = accel_lat_[0];
   fg.ay = accel_lat_[1];
   fg.az = accel_lat_[2];
   auto make = [this](auto c, auto frc) {
-    kernel_ = [c, frc](Lattice& L, double lim) { return stream_collide(L, c, frc, lim); };
+    kernel_ = [c, frc](Lattice& L, double lim, const FusedLinks* fl) { return stream_collide(L, c, frc, lim, fl); };
   };
   if (p_.collision == Collision::TRT) {
     const CollisionTRT c = CollisionTRT::from_tau(tau_, p_.magic);
@@ -313,11 +319,53 @@ std::size_t Fluid::n_links() const { return count_links(L_, link_mask_); }
 
 void Fluid::update_geometry() {
   const double t0 = omp_get_wtime();
-  const bool incremental = update_flags(L_, flagged_, spheres_, uncovered_, covered_, flag_work_);
-  if (incremental) covered_excess_mass(L_, covered_, spheres_.size(), covered_mass_);
-  refill_uncovered(L_, flagged_, uncovered_);  // old sphere (owner) velocity at the node
-  if (incremental) balance_footprint_mass(L_, uncovered_, covered_, covered_mass_);
-  sync_owner_ghosts(L_);
+  // The owner field is that of the spheres flag_ref_. A sphere that moved by less than its
+  // footprint margin (particle_flagging.hpp) since then has the same footprint: it keeps its
+  // reference and is not re-flagged. Nothing else of the flagging depends on where inside its
+  // margin a sphere is (the footprints are functions of the positions), so the owner field,
+  // the refill and the mass balances are those of a flagging of every moved sphere.
+  const std::size_t ns = spheres_.size();
+  const bool same_set = flag_ref_.size() == ns && flag_margin_.size() == ns;
+  std::vector<int>& refl = flag_moved_;
+  refl.clear();
+  if (same_set) {
+    flag_target_ = flag_ref_;
+    for (std::size_t s = 0; s < ns; ++s) {
+      const Sphere &a = spheres_[s], &b = flag_ref_[s];
+      if (a.same_shape(b)) continue;
+      double d2 = 0.0;
+      for (int ax = 0; ax < 3; ++ax) {
+        double d = a.x[ax] - b.x[ax];
+        if (g_.periodic[ax]) d -= g_.n(ax) * std::nearbyint(d / g_.n(ax));
+        d2 += d * d;
+      }
+      if (a.r == b.r && d2 < flag_margin_[s] * flag_margin_[s]) continue;  // footprint unchanged
+      flag_target_[s] = a;
+      refl.push_back(int(s));
+    }
+  } else {
+    flag_target_ = spheres_;
+  }
+  uncovered_.clear();
+  covered_.clear();
+  bool incremental = true;
+  if (!same_set || !refl.empty()) {
+    incremental = update_flags(L_, flag_ref_, flag_target_, uncovered_, covered_, flag_work_);
+    if (incremental) covered_excess_mass(L_, covered_, ns, covered_mass_);
+    refill_uncovered(L_, flagged_, uncovered_);  // old sphere (owner) velocity at the node
+    if (incremental) balance_footprint_mass(L_, uncovered_, covered_, covered_mass_);
+    sync_owner_ghosts(L_);
+    std::swap(flag_ref_, flag_target_);
+    if (!same_set || !incremental) {
+      flag_margin_.resize(ns);
+      refl.resize(ns);
+      for (std::size_t s = 0; s < ns; ++s) refl[s] = int(s);
+    }
+    const long nr = long(refl.size());
+    timings_.spheres_reflagged += nr;
+#pragma omp parallel for schedule(static) if (nr >= 64)
+    for (long t = 0; t < nr; ++t) flag_margin_[refl[t]] = footprint_margin(g_, flag_ref_[refl[t]]);
+  }
   flagged_ = spheres_;
   const double t1 = omp_get_wtime();
   if (incremental && link_mask_.size() == g_.N)
@@ -328,6 +376,14 @@ void Fluid::update_geometry() {
   timings_.flagging += t1 - t0;
   timings_.links += t2 - t1;
   geometry_dirty_ = false;
+}
+
+void Fluid::reset_flag_reference() {
+  flag_ref_ = flagged_;
+  flag_margin_.resize(flag_ref_.size());
+  const long n = long(flag_ref_.size());
+#pragma omp parallel for schedule(static) if (n >= 64)
+  for (long s = 0; s < n; ++s) flag_margin_[s] = footprint_margin(g_, flag_ref_[s]);
 }
 
 // ---------------------------------------------------------------- stepping
@@ -347,13 +403,22 @@ void Fluid::step(int nsteps) {
     for (int a = 0; a < np; ++a) pre_faces_[L_.swapped ? a : np - 1 - a]->apply(L_);
     for (std::size_t a = np; a < pre_faces_.size(); ++a) pre_faces_[a]->apply(L_);
     double t1 = omp_get_wtime();
-    apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, bfl_mass_, force_lat_, torque_lat_, link_work_);
+    // sphere links: the layers the kernel's sweep does not take now, the others in the sweep
+    apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, bfl_mass_, link_work_, link_rows_,
+                       links_in_sweep_);
     double t2 = omp_get_wtime();
+    const double pass_s = link_rows_.seconds();
     for (auto& fb : post_faces_) fb->apply(L_);
     double t3 = omp_get_wtime();
-    const KernelStats st = kernel_(L_, abort_u2);
+    FusedLinks fl;
+    fl.rows = &SphereLinkRows::rows_hook;
+    fl.ctx = &link_rows_;
+    fl.in_sweep = links_in_sweep_.data();
+    const KernelStats st = kernel_(L_, abort_u2, link_rows_.active ? &fl : nullptr);
     L_.swapped = !L_.swapped;  // the kernel left the other AA layout
     double t4 = omp_get_wtime();
+    double link_s = 0.0;  // mean time per thread in the links (separate pass and sweep)
+    finish_sphere_links(link_rows_, p_.interpolated_bb, bfl_mass_, force_lat_, torque_lat_, &link_s);
     if (st.n_bad > 0) {
       // in place: the old state is gone. The step is not counted; the fluid refuses to go on.
       failed_step_ = step_ + 1;
@@ -372,8 +437,10 @@ void Fluid::step(int nsteps) {
     publish_forces();
     double t5 = omp_get_wtime();
     timings_.faces += (t1 - t0) + (t3 - t2);
-    timings_.sphere_bc += t2 - t1;
-    timings_.kernel += t4 - t3;
+    // the links' time inside the kernel's sweep is counted as sphere_bc, not kernel
+    const double in_sweep = link_s - pass_s;
+    timings_.sphere_bc += (t2 - t1) + in_sweep;
+    timings_.kernel += (t4 - t3) - in_sweep;
     timings_.guard += t5 - t4;
     timings_.steps += 1;
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 
 namespace lbm {
 
@@ -219,10 +220,12 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
   }
   const long nr = long(rel_all.size());
   const std::size_t PX = g.PX, PXY = std::size_t(g.PX) * g.PY;
+  // the per-thread lists are reused for the uncovered nodes: all emptied here (a serial
+  // region below uses only thread 0's; the others' releases must not be read as uncovered)
+  for (auto& v : work.released) v.clear();
 #pragma omp parallel if (nr >= 256)
   {
     std::vector<ClearedNode>& unc = work.released[omp_get_thread_num()];
-    unc.clear();
 #pragma omp for schedule(static)
     for (long r = 0; r < nr; ++r) {
       const std::size_t n = rel_all[r].node;
@@ -262,6 +265,34 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
   }
   for (int t = 0; t < nt; ++t) uncovered.insert(uncovered.end(), work.released[t].begin(), work.released[t].end());
   return true;
+}
+
+double footprint_margin(const Geometry& g, const Sphere& s) {
+  const SphereWindow W = sphere_window(g, s.x, s.r);
+  if (W.centred) return 0.0;
+  for (int a = 0; a < 3; ++a)
+    if (g.periodic[a] && W.hi[a] - W.lo[a] + 3 > g.n(a)) return 0.0;
+  const double* c = s.x;
+  const double r2 = s.r * s.r, den = 1.0 / (2.0 * s.r + 1.0);
+  double m = 1.0;
+  for (int K = W.lo[2]; K <= W.hi[2]; ++K) {
+    const double dz = (K + 0.5) - c[2];
+    for (int J = W.lo[1]; J <= W.hi[1]; ++J) {
+      const double dy = (J + 0.5) - c[1];
+      const double dyz2 = dy * dy + dz * dz;  // as in row_chord
+      const double h2 = r2 - dyz2;
+      const double xc = h2 > 0.0 ? std::sqrt(h2) : 0.0;  // the crossings at I + 1/2 = c_x -+ xc
+      for (int side = -1; side <= 1; side += 2) {
+        const int base = int(std::floor(c[0] - 0.5 + side * xc));
+        for (int I = base - 1; I <= base + 2; ++I) {
+          const int Ic = std::min(std::max(I, W.lo[0]), W.hi[0]);  // a clipped row: its end node
+          const double dx = (Ic + 0.5) - c[0];
+          m = std::min(m, std::fabs(dx * dx + dyz2 - r2) * den);
+        }
+      }
+    }
+  }
+  return std::max(0.0, m - 1e-9 * (1.0 + s.r));
 }
 
 void sync_owner_ghosts(Lattice& L) {

@@ -24,6 +24,7 @@ struct LayerScratch {
   std::vector<std::int32_t> link;  // index into node: the links of one direction
   std::vector<std::uint32_t> mask;
   std::vector<double> xi, xj;  // node coordinates i + 1/2, j + 1/2
+  std::vector<int> todo;       // apply_sphere_links: the layers of the separate pass
   void reserve(std::size_t n) {
     if (node.size() >= n) return;
     node.resize(n);
@@ -111,8 +112,8 @@ __attribute__((target("arch=x86-64-v4"))) void sum_links_v4(double* __restrict__
   }
 }
 
-// All links of the fluid nodes of z layer k; acc: Fx Fy Fz Tx Ty Tz (BFL: excess, count) per
-// sphere (this thread). The links are taken direction by direction: (1) the nodes of the layer
+// All links of the fluid nodes of rows j0 .. j1 - 1 of z layer k; acc: Fx Fy Fz Tx Ty Tz (BFL: excess, count) per
+// sphere (this thread). The links are taken direction by direction: (1) the nodes of the rows
 // that have links are listed once; then per direction q (2) the nodes with bit q are listed in
 // node order (list_direction: AVX-512 compress-store where the CPU has it) and, per batch of 64 links, (2a) the owners of their solid neighbours are looked
 // up, (2b) every link is evaluated in a loop without branches (SIMD, one lane per link, the
@@ -126,7 +127,7 @@ __attribute__((target("arch=x86-64-v4"))) void sum_links_v4(double* __restrict__
 // sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the value read at
 // a solid x - c_q is discarded), so the order of the links changes no population.
 template <bool interp, bool wide>
-LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __restrict__ acc) {
+LBM_INLINE void apply_rows_impl(const SphereLinkRows::Ctx& c, int k, int j0, int j1, double* __restrict__ acc) {
   constexpr int kA = SphereLinkRows::kAcc;
   using namespace d3q19;
   const Geometry& g = *c.g;
@@ -137,9 +138,9 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
   const SphereLinkRows::SoA& S = c.soa;
   LayerScratch& W = layer_scratch();
   W.reserve(std::size_t(g.nx) * g.ny);
-  // (1) the nodes of the layer with links
+  // (1) the nodes of rows j0 .. j1 - 1 with links
   int nn = 0;
-  for (int j = 0; j < g.ny; ++j) {
+  for (int j = j0; j < j1; ++j) {
     const long base = long(g.idx(0, j, k));
     const std::uint32_t* mk = c.mk + base;
     for (int i = 0; i < g.nx; ++i) {
@@ -259,17 +260,19 @@ LBM_INLINE void apply_layer_impl(const SphereLinkRows::Ctx& c, int k, double* __
   }
 }
 // compiled for each instruction set (as the bulk kernel, kernel_isa.hpp)
-__attribute__((target("arch=x86-64-v4"))) void apply_layer_v4(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true, true>(c, k, acc);
-  else apply_layer_impl<false, true>(c, k, acc);
+__attribute__((target("arch=x86-64-v4"))) void apply_rows_v4(const SphereLinkRows::Ctx& c, int k, int j0, int j1,
+                                                             double* acc) {
+  if (c.interpolated) apply_rows_impl<true, true>(c, k, j0, j1, acc);
+  else apply_rows_impl<false, true>(c, k, j0, j1, acc);
 }
-__attribute__((target("arch=x86-64-v3"))) void apply_layer_v3(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true, false>(c, k, acc);
-  else apply_layer_impl<false, false>(c, k, acc);
+__attribute__((target("arch=x86-64-v3"))) void apply_rows_v3(const SphereLinkRows::Ctx& c, int k, int j0, int j1,
+                                                             double* acc) {
+  if (c.interpolated) apply_rows_impl<true, false>(c, k, j0, j1, acc);
+  else apply_rows_impl<false, false>(c, k, j0, j1, acc);
 }
-void apply_layer_v2(const SphereLinkRows::Ctx& c, int k, double* acc) {
-  if (c.interpolated) apply_layer_impl<true, false>(c, k, acc);
-  else apply_layer_impl<false, false>(c, k, acc);
+void apply_rows_v2(const SphereLinkRows::Ctx& c, int k, int j0, int j1, double* acc) {
+  if (c.interpolated) apply_rows_impl<true, false>(c, k, j0, j1, acc);
+  else apply_rows_impl<false, false>(c, k, j0, j1, acc);
 }
 }  // namespace
 
@@ -300,7 +303,7 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
     T.w6[q] = 6.0 * w[q];
     T.w2[q] = 2.0 * w[q];
   }
-  layer_fn = pick_isa(&apply_layer_v4, &apply_layer_v3, &apply_layer_v2);
+  rows_fn = pick_isa(&apply_rows_v4, &apply_rows_v3, &apply_rows_v2);
   for (int a = 0; a < 3; ++a) {
     c.per[a] = g.periodic[a];
     c.Ln[a] = g.n(a);
@@ -331,9 +334,23 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
   }
 }
 
-void SphereLinkRows::layer(int k, int tid) const {
+void SphereLinkRows::rows(int k, int j0, int j1, int tid) const {
   if (!active) return;
-  layer_fn(c, k, work + std::size_t(tid) * (kAcc * ns + 8));
+  double* acc = work + std::size_t(tid) * (kAcc * ns + 8);
+  const double t0 = omp_get_wtime();
+  rows_fn(c, k, j0, j1, acc);
+  acc[kAcc * ns] += omp_get_wtime() - t0;  // this thread's time in the links
+}
+
+double SphereLinkRows::seconds() const {
+  if (!active) return 0.0;
+  double t = 0.0;
+  for (int i = 0; i < nt; ++i) t += work[std::size_t(i) * (kAcc * ns + 8) + kAcc * ns];
+  return t / nt;
+}
+
+void SphereLinkRows::rows_hook(const void* self, int k, int j0, int j1, int tid) {
+  static_cast<const SphereLinkRows*>(self)->rows(k, j0, j1, tid);
 }
 
 void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl,
@@ -363,21 +380,30 @@ void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, BflM
 }
 
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                        bool interpolated, BflMassBalance& bfl, std::vector<double>& F, std::vector<double>& T,
-                        std::vector<double>& work) {
+                        bool interpolated, BflMassBalance& bfl, std::vector<double>& work, SphereLinkRows& R,
+                        const std::vector<std::uint8_t>& in_sweep) {
   const Geometry& g = L.g;
-  SphereLinkRows R;
   const int nt = omp_get_max_threads();
   if (interpolated) {
     bfl.resize(spheres.size());
     bfl.before_links();
   }
   R.setup(L, spheres, mask, interpolated, interpolated ? bfl.shift.data() : nullptr, work, nt);
-  if (R.active) {
-#pragma omp parallel for schedule(static, 2) num_threads(nt) if (g.interior() >= 32768)
-    for (int k = 0; k < g.nz; ++k) R.layer(k, omp_get_thread_num());
-  }
-  R.finish(F, T, interpolated && R.active ? &bfl : nullptr, nullptr);
+  if (!R.active) return;
+  // the layers the kernel's sweep does not take, in a fixed order (static schedule: the same
+  // layers go to the same threads every step)
+  std::vector<int>& todo = layer_scratch().todo;
+  todo.clear();
+  for (int k = 0; k < g.nz; ++k)
+    if (!(std::size_t(k) < in_sweep.size() && in_sweep[k])) todo.push_back(k);
+  const int nl = int(todo.size());
+#pragma omp parallel for schedule(static) num_threads(nt) if (g.interior() >= 32768)
+  for (int t = 0; t < nl; ++t) R.rows(todo[t], 0, g.ny, omp_get_thread_num());
+}
+
+void finish_sphere_links(const SphereLinkRows& R, bool interpolated, BflMassBalance& bfl, std::vector<double>& F,
+                         std::vector<double>& T, double* link_seconds) {
+  R.finish(F, T, interpolated && R.active ? &bfl : nullptr, link_seconds);
   if (interpolated && R.active) bfl.after_links();
 }
 

@@ -29,6 +29,7 @@ namespace lbm {
 struct StepTimings {  // accumulated wall time [s] per phase since construction (or reset)
   double flagging = 0, links = 0, faces = 0, sphere_bc = 0, kernel = 0, guard = 0;
   long steps = 0;
+  long spheres_reflagged = 0;  // spheres whose footprint was recomputed (moved beyond their margin)
 };
 
 class Fluid {
@@ -115,9 +116,17 @@ class Fluid {
   std::vector<std::unique_ptr<FaceBoundary>> pre_faces_, post_faces_;  // before / after sphere links
   int n_periodic_ = 0;  // pre_faces_[0 .. n_periodic_) are the periodic axes, in x, y, z order
   // bulk kernel (in place, AA pattern; the caller flips L_.swapped)
-  std::function<KernelStats(Lattice&, double)> kernel_;
+  std::function<KernelStats(Lattice&, double, const FusedLinks*)> kernel_;
+  std::vector<std::uint8_t> links_in_sweep_;  // per layer: its sphere links are evaluated in the kernel's sweep
+  SphereLinkRows link_rows_;                  // the sphere links of the current step
 
-  SphereSet spheres_, flagged_;  // current spheres; the spheres as flagged in the owner field
+  SphereSet spheres_, flagged_;  // current spheres; the spheres of the last geometry update (refill)
+  // the spheres whose footprints the owner field holds (each within its footprint margin of
+  // flagged_: same footprint), the margins, scratch (particle_flagging.hpp: footprint_margin)
+  SphereSet flag_ref_, flag_target_;
+  std::vector<double> flag_margin_;
+  std::vector<int> flag_moved_;
+  void reset_flag_reference();  // flag_ref_ = flagged_, margins (after a checkpoint load)
   bool geometry_dirty_ = false;
   std::vector<std::uint32_t> link_mask_;  // per padded node: bit q = link x -> x + c_q into a sphere
   std::vector<ClearedNode> uncovered_;     // scratch of update_geometry

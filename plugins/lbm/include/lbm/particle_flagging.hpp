@@ -208,4 +208,18 @@ struct FlagScratch {  // reusable work space of update_flags (no per-step alloca
 bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, std::vector<ClearedNode>& uncovered,
                   std::vector<std::size_t>& covered, FlagScratch& work);
 
+// Footprint margin of sphere s (lattice units): a lower bound of the distance its centre may move,
+// radius unchanged, before any interior node crosses its surface, i.e. before its footprint
+// (the nodes strictly inside, the test of for_sphere_rows) changes. A node at distance D from
+// the centre stays on its side while the centre moves by less than |D - r| (triangle
+// inequality), so the margin is the least |D - r| over the nodes; per row (J,K) of the sphere's
+// window only the nodes next to the two surface crossings (and the window ends) can be the
+// nearest, and nodes outside the window are >= 1 away. Cheap bound without a root per node:
+// |D - r| >= min(1, |D^2 - r^2| / (2r + 1)); less 1e-9 (1 + r) so that the floating-point
+// membership test cannot flip either. 0 where the window comes within 2 nodes of a whole
+// period (the flagging's full path). The caller skips the flagging of a sphere that moved by
+// less than its margin since the owner field was computed: a step in which no footprint
+// changes does no flagging work.
+double footprint_margin(const Geometry& g, const Sphere& s);
+
 }  // namespace lbm

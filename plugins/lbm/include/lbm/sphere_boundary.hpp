@@ -1,9 +1,21 @@
-// Applies all sphere links before the bulk kernel: writes the bounced (or interpolated)
-// populations into the solid slots and accumulates the momentum exchanged per sphere.
-// Links are visited z layer by z layer (layers in static chunks of two over the threads), in a
-// layer direction by direction and in node order (i fastest) within a direction; the link fraction
-// and the boundary point are computed from the current sphere position; the sums per sphere
-// are per thread and reduced in thread order (deterministic for a given thread count).
+// The sphere links: writes the bounced (or interpolated) populations into the pull slots of the
+// fluid nodes next to sphere nodes and accumulates the momentum exchanged per sphere.
+// The links of a layer are evaluated for a block of rows at a time (rows_fn below), either in
+// a separate pass over whole layers before the pressure faces, or inside the bulk kernel's
+// sweep (stream_collide.hpp, FusedLinks): there the links of rows j .. j + B - 1 of layer
+// k + 1 are evaluated just before the kernel updates rows j - B .. j - 1 of layer k, while the
+// populations they read are in the cache the kernel is about to use. The AA in-place update
+// allows exactly this lag: a link of node x reads f*_q(x), f*_qbar(x) and f*_q(x - c_q), slots
+// that the kernel's update of x + c_q, x - c_q and x rewrites, and writes the slot x pulls
+// (lattice.hpp); so the links of row (j, k) must come before the kernel of rows j-1 .. j+1 of
+// layers k-1 .. k+1, and a row block one block and one layer ahead of the kernel is the
+// earliest place that is late enough for nothing and early enough for all of them. The layers
+// at the ends of the kernel's thread chunks (whose neighbours another thread updates) take
+// the separate pass, before the kernel.
+// Within a row block the links are taken direction by direction and in node order (i fastest)
+// within a direction; the link fraction and the boundary point are computed from the current
+// sphere position; the sums per sphere are per thread and reduced in thread order
+// (deterministic for a given thread count: the layers go to the threads by a static schedule).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -16,8 +28,8 @@
 
 namespace lbm {
 
-// Layer-wise application of the sphere links (layers in parallel: the links of the fluid nodes
-// of layer k write only their own pull slots and read only fluid-node populations, which no
+// Row-block application of the sphere links (blocks in parallel: the links of the fluid nodes
+// of a row write only their own pull slots and read only fluid-node populations, which no
 // link writes; both AA layouts): per-thread sums, reduced in thread order.
 struct SphereLinkRows {
   struct Tab {  // per direction q: offsets of the node / slots, c_q, |c_q|^2, weights
@@ -40,24 +52,32 @@ struct SphereLinkRows {
     Tab tab;
     SoA soa;
   } c;
-  void (*layer_fn)(const Ctx&, int, double*) = nullptr;  // per instruction set (kernel_isa)
+  void (*rows_fn)(const Ctx&, int, int, int, double*) = nullptr;  // per instruction set (kernel_isa)
   std::size_t ns = 0;
   int nt = 1;
   bool active = false;
   static constexpr int kAcc = 8;  // per sphere and thread: Fx Fy Fz Tx Ty Tz, BFL excess, link count
-  double* work = nullptr;  // nt x (kAcc ns + 8): the sums per sphere, then padding; then the SoA
+  double* work = nullptr;  // nt x (kAcc ns + 8): the sums per sphere, the thread's seconds, padding; then the SoA
 
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
              const double* bfl_shift, std::vector<double>& work_, int nthreads);
-  void layer(int k, int tid) const;  // all links of z layer k
+  void rows(int k, int j0, int j1, int tid) const;  // the links of rows j0 .. j1 - 1 of z layer k
+  double seconds() const;  // mean time per thread spent in rows() since setup
+  static void rows_hook(const void* self, int k, int j0, int j1, int tid);  // the same, for FusedLinks
+  // F, T (3 per sphere) and the BFL outputs from the per-thread sums; bc_seconds: the mean
+  // time per thread spent in rows()
   void finish(std::vector<double>& F, std::vector<double>& T, BflMassBalance* bfl, double* bc_seconds) const;
 };
 
-// F, T: 3 * n_spheres, lattice units, overwritten (force and torque on each sphere).
-// work: scratch (per-thread sums), reused between calls. bfl: the BFL mass balance (used and
-// updated only when interpolated; bfl_mass_balance.hpp).
+// Sets up R for this step (BFL: the mass shift of each sphere, bfl_mass_balance.hpp) and applies
+// the links of every layer k with !in_sweep[k] (all layers if in_sweep is empty); the others are
+// left to the kernel's sweep (R.rows_hook). work: scratch (per-thread sums), reused.
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                        bool interpolated, BflMassBalance& bfl, std::vector<double>& F, std::vector<double>& T,
-                        std::vector<double>& work);
+                        bool interpolated, BflMassBalance& bfl, std::vector<double>& work, SphereLinkRows& R,
+                        const std::vector<std::uint8_t>& in_sweep);
+// After the kernel: F, T (3 * n_spheres, lattice units, overwritten: force and torque on each
+// sphere), the BFL balance updated; link_seconds: mean time per thread in the links (or null).
+void finish_sphere_links(const SphereLinkRows& R, bool interpolated, BflMassBalance& bfl, std::vector<double>& F,
+                         std::vector<double>& T, double* link_seconds);
 
 }  // namespace lbm

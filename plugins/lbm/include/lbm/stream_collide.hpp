@@ -9,9 +9,17 @@
 // (arithmetic blend with the fluid mask, no branch). The caller flips L.swapped afterwards.
 // Returns the max u^2 over fluid nodes and the number of fluid nodes with !(u^2 <= abort_u2)
 // (which also counts non-finite values).
+// Sphere links inside the sweep (FusedLinks, optional): for each layer k with in_sweep[k + 1],
+// the links of layer k + 1 are evaluated by the thread that updates layer k, one block of
+// kLinkRowBlock rows ahead of the kernel's rows (sphere_boundary.hpp gives the dependencies);
+// the layers are then dealt in chunks of kFusedChunk, and in_sweep[k] may be set only for layers
+// k that are neither the first nor the last of their chunk (fused_layers()).
 #pragma once
 #include <cstdint>
 #include <type_traits>
+#include <vector>
+
+#include <omp.h>
 
 #include "lbm/collision_pieces.hpp"
 #include "lbm/d3q19.hpp"
@@ -24,6 +32,22 @@ struct KernelStats {
   double max_u2 = 0.0;
   long n_bad = 0;
 };
+
+constexpr int kFusedChunk = 16;    // layers per chunk of the static schedule with fused links
+constexpr int kLinkRowBlock = 8;   // rows per block of fused links
+struct FusedLinks {
+  void (*rows)(const void* ctx, int k, int j0, int j1, int tid) = nullptr;  // links of rows j0 .. j1-1 of layer k
+  const void* ctx = nullptr;
+  const std::uint8_t* in_sweep = nullptr;  // per layer: 1 = its links are evaluated in the sweep
+};
+// The layers whose links the sweep can take: not the first or last of a chunk of kFusedChunk
+// (nor the last layer). none = true (a pressure face on x or y, which must see the links of
+// every layer before the kernel): no layer.
+inline std::vector<std::uint8_t> fused_layers(int nz, bool none) {
+  std::vector<std::uint8_t> v(std::size_t(nz), 0);
+  for (int k = 0; k < nz && !none; ++k) v[k] = k % kFusedChunk != 0 && k % kFusedChunk != kFusedChunk - 1 && k != nz - 1;
+  return v;
+}
 
 namespace detail {
 // Explicit SIMD with GCC vector extensions: VL nodes per vector (template parameter; the
@@ -190,40 +214,53 @@ struct LayerArgs {
   const long* soff;
   const Geometry* g;
   double abort_u2;
+  const FusedLinks* links;  // null: no links in the sweep
 };
 template <int VL, class Coll, class Forcing>
-LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, double& maxu2, long& nbad) {
+LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, int tid, double& maxu2,
+                      long& nbad) {
   using namespace d3q19;
-  for (int j = 0; j < a.g->ny; ++j) {
-    const long base = long(a.g->idx(0, j, k));
-    pop_t* p[Q];
-    for (int q = 0; q < Q; ++q) p[q] = a.F + base + a.soff[q];
-    collide_row<VL>(p, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
+  const int ny = a.g->ny;
+  const FusedLinks* fl = a.links;
+  const bool fuse = fl && k + 1 < a.g->nz && fl->in_sweep[k + 1];
+  constexpr int B = kLinkRowBlock;
+  if (fuse) fl->rows(fl->ctx, k + 1, 0, B < ny ? B : ny, tid);
+  for (int j0 = 0; j0 < ny; j0 += B) {
+    const int j1 = j0 + B < ny ? j0 + B : ny;
+    if (fuse && j1 < ny) fl->rows(fl->ctx, k + 1, j1, j1 + B < ny ? j1 + B : ny, tid);  // one block ahead
+    for (int j = j0; j < j1; ++j) {
+      const long base = long(a.g->idx(0, j, k));
+      pop_t* p[Q];
+      for (int q = 0; q < Q; ++q) p[q] = a.F + base + a.soff[q];
+      collide_row<VL>(p, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
+    }
   }
 }
 // The layer kernel compiled for each instruction set (function attributes, not -march, so
 // that nothing else of the library uses the wider instructions). x86-64-v2 is the baseline.
 template <class Coll, class Forcing>
 __attribute__((target("arch=x86-64-v4"))) void layer_v4(const LayerArgs& a, const Coll& col, const Forcing& frc,
-                                                         int k, double& maxu2, long& nbad) {
-  layer<8>(a, col, frc, k, maxu2, nbad);
+                                                         int k, int tid, double& maxu2, long& nbad) {
+  layer<8>(a, col, frc, k, tid, maxu2, nbad);
 }
 template <class Coll, class Forcing>
 __attribute__((target("arch=x86-64-v3"))) void layer_v3(const LayerArgs& a, const Coll& col, const Forcing& frc,
-                                                         int k, double& maxu2, long& nbad) {
-  layer<4>(a, col, frc, k, maxu2, nbad);
+                                                         int k, int tid, double& maxu2, long& nbad) {
+  layer<4>(a, col, frc, k, tid, maxu2, nbad);
 }
 template <class Coll, class Forcing>
-void layer_v2(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, double& maxu2, long& nbad) {
-  layer<2>(a, col, frc, k, maxu2, nbad);
+void layer_v2(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, int tid, double& maxu2, long& nbad) {
+  layer<2>(a, col, frc, k, tid, maxu2, nbad);
 }
 }  // namespace detail
 
 // Layers are dealt to the threads in static chunks of kLayerChunk (lattice.hpp; balances
-// boundary work concentrated in a bed, same as the first touch of the populations).
+// boundary work concentrated in a bed, same as the first touch of the populations), or of
+// kFusedChunk with links in the sweep (links: may be null).
 // The instruction set is the one kernel_isa() chose (once per process).
 template <class Coll, class Forcing>
-KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, double abort_u2) {
+KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, double abort_u2,
+                           const FusedLinks* links = nullptr) {
   using namespace d3q19;
   const Geometry& g = L.g;
   const long N = long(g.N);
@@ -232,14 +269,15 @@ KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, doub
   for (int q = 0; q < Q; ++q) {
     soff[q] = streaming ? opp[q] * N - g.off[q] : q * N;
   }
-  const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, &g, abort_u2};
-  typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, double&, long&);
+  const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, &g, abort_u2, links};
+  typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, int, double&, long&);
   const LayerFn fn = pick_isa<LayerFn>(&detail::layer_v4<Coll, Forcing>, &detail::layer_v3<Coll, Forcing>,
                                        &detail::layer_v2<Coll, Forcing>);
   double maxu2 = 0.0;
   long nbad = 0;
-#pragma omp parallel for schedule(static, kLayerChunk) reduction(max : maxu2) reduction(+ : nbad) if (g.interior() >= 32768)
-  for (int k = 0; k < g.nz; ++k) fn(a, col, frc, k, maxu2, nbad);
+  const int chunk = links ? kFusedChunk : kLayerChunk;
+#pragma omp parallel for schedule(static, chunk) reduction(max : maxu2) reduction(+ : nbad) if (g.interior() >= 32768)
+  for (int k = 0; k < g.nz; ++k) fn(a, col, frc, k, omp_get_thread_num(), maxu2, nbad);
   KernelStats st;
   st.max_u2 = maxu2;
   st.n_bad = nbad;
