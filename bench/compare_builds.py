@@ -8,7 +8,12 @@ in-place AA kernel reproduces the two-grid pull kernel exactly.
 (LBM_FUSED_LINKS=0: the two-grid build then applies the links in a separate pass, as the AA
 kernel does, so the force sums are added in the same order; with its fused links the forces
 differ by round-off only, ~1e-16 relative.)
-Each build runs in its own subprocess (same module name); prints max |a - b| per quantity.
+Each build runs in its own subprocess (same module name); prints max |a - b| per quantity and
+relative to the quantity's largest value; the verdict is IDENTICAL (bitwise), EQUAL TO ROUND-OFF
+(all within 1e-12 relative: e.g. the per-sphere force sums added in another order, the sphere
+links in the kernel's sweep) or DIFFERENT. With LBM_FUSED_LINKS=0 in the environment a build
+with the links in the kernel's sweep applies them all in the separate pass, in the order of the
+older builds (bitwise comparable at 1 thread).
 Also checks a version-2 checkpoint written by build a (if a writes v2) loads in build b and
 continues identically.
 """
@@ -71,6 +76,14 @@ def diff(x, y):
     return {k: float(np.max(np.abs(np.array(x[k]) - np.array(y[k])))) for k in ("rho", "u", "F", "T")}
 
 
+def rel(x, d):
+    """max |a - b| relative to max |a| of each quantity"""
+    return {k: d[k] / max(float(np.max(np.abs(np.array(x[k])))), 1e-300) for k in d}
+
+
+ROUNDOFF = 1e-12  # relative: what a changed summation order of the per-sphere sums gives (~1e-15)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--a", default="build-baseline/python")
@@ -86,21 +99,26 @@ def main():
     if a.child:
         return child(a)
     with tempfile.TemporaryDirectory() as td:
-        ok = True
+        ok = near = True
         for top in ("wall", "pressure"):
             ra = run(a.a, a.steps, top, f"{td}/a.json")
             rb = run(a.b, a.steps, top, f"{td}/b.json")
             d = diff(ra, rb)
             print(f"top={top}, {a.steps} steps: max |a-b|: {d}")
+            print(f"    relative to max |a|: " + ", ".join(f"{k} {v:.1e}" for k, v in rel(ra, d).items()))
             ok = ok and all(v == 0.0 for v in d.values())
+            near = near and all(v <= ROUNDOFF for v in rel(ra, d).values())
             # checkpoint written by a at an odd step, continued by b
             split = a.steps // 2 + 1
             run(a.a, a.steps, top, f"{td}/c.json", ckpt_out=f"{td}/ck.bin", split=split)
             rc = run(a.b, a.steps, top, f"{td}/d.json", ckpt_in=f"{td}/ck.bin")
             d = diff(ra, rc)
             print(f"top={top}: checkpoint of a at step {split}, continued by b: max |diff|: {d}")
+            print(f"    relative to max |a|: " + ", ".join(f"{k} {v:.1e}" for k, v in rel(ra, d).items()))
             ok = ok and all(v == 0.0 for v in d.values())
-        print("IDENTICAL" if ok else "DIFFERENT")
+            near = near and all(v <= ROUNDOFF for v in rel(ra, d).values())
+        print("IDENTICAL" if ok else (f"EQUAL TO ROUND-OFF (every quantity within {ROUNDOFF:g} of its max, relative)"
+                                      if near else "DIFFERENT"))
 
 
 if __name__ == "__main__":

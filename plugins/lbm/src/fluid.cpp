@@ -182,10 +182,13 @@ void Fluid::build_kernel() {
   kernel_isa();  // an invalid LBM_ISA is reported here, at setup
   // the sphere links go into the kernel's sweep, except with a pressure face on x or y (it
   // must see the links of every layer before the kernel: those of the layers next to a z face
-  // are taken before the faces anyway, fused_layers)
-  bool xy_pressure = false;
-  for (int fidx = 0; fidx < 4; ++fidx) xy_pressure = xy_pressure || p_.faces[fidx].type == FaceType::Pressure;
-  links_in_sweep_ = fused_layers(g_.nz, xy_pressure);
+  // are taken before the faces anyway, fused_layers), or with LBM_FUSED_LINKS=0 in the
+  // environment (all links in the separate pass; for comparisons)
+  bool separate = false;
+  for (int fidx = 0; fidx < 4; ++fidx) separate = separate || p_.faces[fidx].type == FaceType::Pressure;
+  const char* env = std::getenv("LBM_FUSED_LINKS");
+  if (env && std::string(env) == "0") separate = true;
+  links_in_sweep_ = fused_layers(g_.nz, separate);
   const bool forced = accel_lat_[0] != 0.0 || accel_lat_[1] != 0.0 || accel_lat_[2] != 0.0;
   ForcingGuo fg;
   fg.ax = accel_lat_[0];
@@ -350,21 +353,13 @@ void Fluid::update_geometry() {
   covered_.clear();
   bool incremental = true;
   if (!same_set || !refl.empty()) {
-    incremental = update_flags(L_, flag_ref_, flag_target_, uncovered_, covered_, flag_work_);
+    incremental = update_flags(L_, flag_ref_, flag_target_, uncovered_, covered_, flag_work_, &flag_margin_);
     if (incremental) covered_excess_mass(L_, covered_, ns, covered_mass_);
     refill_uncovered(L_, flagged_, uncovered_);  // old sphere (owner) velocity at the node
     if (incremental) balance_footprint_mass(L_, uncovered_, covered_, covered_mass_);
     sync_owner_ghosts(L_);
     std::swap(flag_ref_, flag_target_);
-    if (!same_set || !incremental) {
-      flag_margin_.resize(ns);
-      refl.resize(ns);
-      for (std::size_t s = 0; s < ns; ++s) refl[s] = int(s);
-    }
-    const long nr = long(refl.size());
-    timings_.spheres_reflagged += nr;
-#pragma omp parallel for schedule(static) if (nr >= 64)
-    for (long t = 0; t < nr; ++t) flag_margin_[refl[t]] = footprint_margin(g_, flag_ref_[refl[t]]);
+    timings_.spheres_reflagged += (same_set && incremental) ? long(refl.size()) : long(ns);
   }
   flagged_ = spheres_;
   const double t1 = omp_get_wtime();

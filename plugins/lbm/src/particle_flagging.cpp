@@ -37,6 +37,39 @@ inline void for_chords(const Geometry& g, const Sphere& s, Fn&& fn) {
     }
 }
 
+// Least |D^2 - r^2| over the nodes of row (J,K) that can be nearest to the surface of the
+// sphere (c, r) (footprint_margin): the ends a, b of the row's chord and their outer neighbours
+// (has), or the node nearest to the centre (no node of the row inside); clamped to the window.
+inline double row_margin2(const SphereWindow& W, const double c[3], double r, int J, int K, bool has, int a, int b) {
+  if (K < W.lo[2] || K > W.hi[2] || J < W.lo[1] || J > W.hi[1]) return 1e300;  // >= 1 away
+  const double dz = (K + 0.5) - c[2], dy = (J + 0.5) - c[1];
+  const double dyz2 = dy * dy + dz * dz, r2 = r * r;  // as in row_chord
+  int cand[4];
+  if (has) {
+    cand[0] = a - 1, cand[1] = a, cand[2] = b, cand[3] = b + 1;
+  } else {
+    const int i0 = int(std::floor(c[0] - 0.5));
+    cand[0] = cand[1] = i0, cand[2] = cand[3] = i0 + 1;
+  }
+  double m = 1e300;
+  for (int I : cand) {
+    const int Ic = std::min(std::max(I, W.lo[0]), W.hi[0]);
+    const double dx = (Ic + 0.5) - c[0];
+    m = std::min(m, std::fabs(dx * dx + dyz2 - r2));
+  }
+  return m;
+}
+// The margin from the least |D^2 - r^2| (footprint_margin): |D - r| >= min(1, |D^2 - r^2| / (2r + 1)).
+inline double margin_from(double m2, double r) {
+  return std::max(0.0, std::min(1.0, m2 / (2.0 * r + 1.0)) - 1e-9 * (1.0 + r));
+}
+inline bool margin_possible(const Geometry& g, const SphereWindow& W) {
+  if (W.centred) return false;
+  for (int a = 0; a < 3; ++a)
+    if (g.periodic[a] && W.hi[a] - W.lo[a] + 3 > g.n(a)) return false;
+  return true;
+}
+
 struct MovedInfo {
   SphereWindow Wo, Wn;
   int m[3];          // old unwrapped coordinate = new unwrapped coordinate + m n
@@ -45,8 +78,10 @@ struct MovedInfo {
 
 // Row-wise difference of the old and new footprints of one moved sphere (new frame):
 // rel(j, k, I0, I1) for each maximal run [I0, I1] of (old \\ new), add(...) for (new \\ old).
+// m2: least |D^2 - r^2| of the new footprint's rows (row_margin2), lowered.
 template <class FR, class FA>
-inline void for_diff_runs(const Geometry& g, const Sphere& so, const Sphere& sn, const MovedInfo& M, FR&& rel, FA&& add) {
+inline void for_diff_runs(const Geometry& g, const Sphere& so, const Sphere& sn, const MovedInfo& M, FR&& rel, FA&& add,
+                          double& m2) {
   auto diff = [](int pa, int pb, bool hm, int ma, int mb, int j, int k, auto&& fn) {
     if (!hm || mb < pa || ma > pb) {
       fn(j, k, pa, pb);
@@ -60,6 +95,7 @@ inline void for_diff_runs(const Geometry& g, const Sphere& so, const Sphere& sn,
       int a0 = 0, b0 = -1, a1 = 0, b1 = -1;
       const bool h0 = row_chord(M.Wo, so.x, so.r, J + M.m[1] * g.ny, K + M.m[2] * g.nz, a0, b0);
       const bool h1 = row_chord(M.Wn, sn.x, sn.r, J, K, a1, b1);
+      m2 = std::min(m2, row_margin2(M.Wn, sn.x, sn.r, J, K, h1, a1, b1));
       if (!h0 && !h1) continue;
       if (h0) {
         a0 -= M.m[0] * g.nx;
@@ -79,7 +115,8 @@ struct Run {
 }  // namespace
 
 bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, std::vector<ClearedNode>& uncovered,
-                  std::vector<std::size_t>& covered, FlagScratch& work) {
+                  std::vector<std::size_t>& covered, FlagScratch& work, std::vector<double>* margin) {
+  if (margin) margin->resize(new_s.size());
   const Geometry& g = L.g;
   std::int32_t* own = L.owner.data();
   std::uint8_t* fl = L.fluid.data();
@@ -147,6 +184,10 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
       }
     for (const ClearedNode& c : cleared)
       if (own[c.node] == -1) uncovered.push_back(c);
+    if (margin) {
+#pragma omp parallel for schedule(static) if (par)
+      for (long s = 0; s < ns_new; ++s) (*margin)[s] = footprint_margin(g, new_s[s]);
+    }
     return false;
   }
 
@@ -164,6 +205,7 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
 #pragma omp for schedule(dynamic, 4)
     for (long t = 0; t < nm; ++t) {
       const int s = moved[t];
+      double m2 = 1e300;
       for_diff_runs(
           g, old_s[s], new_s[s], info[t],
           [&](int j, int k, int I0, int I1) {
@@ -175,7 +217,8 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
               }
             }
           },
-          [&](int j, int k, int I0, int I1) { runs.push_back(Run{j, k, I0, I1, s}); });
+          [&](int j, int k, int I0, int I1) { runs.push_back(Run{j, k, I0, I1, s}); }, m2);
+      if (margin) (*margin)[s] = margin_possible(g, info[t].Wn) ? margin_from(m2, new_s[s].r) : 0.0;
     }  // implicit barrier: all releases done
     for (const Run& R : runs)
       for (int I = R.I0; I <= R.I1; ++I) {
@@ -269,30 +312,15 @@ bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, st
 
 double footprint_margin(const Geometry& g, const Sphere& s) {
   const SphereWindow W = sphere_window(g, s.x, s.r);
-  if (W.centred) return 0.0;
-  for (int a = 0; a < 3; ++a)
-    if (g.periodic[a] && W.hi[a] - W.lo[a] + 3 > g.n(a)) return 0.0;
-  const double* c = s.x;
-  const double r2 = s.r * s.r, den = 1.0 / (2.0 * s.r + 1.0);
-  double m = 1.0;
-  for (int K = W.lo[2]; K <= W.hi[2]; ++K) {
-    const double dz = (K + 0.5) - c[2];
+  if (!margin_possible(g, W)) return 0.0;
+  double m2 = 1e300;
+  for (int K = W.lo[2]; K <= W.hi[2]; ++K)
     for (int J = W.lo[1]; J <= W.hi[1]; ++J) {
-      const double dy = (J + 0.5) - c[1];
-      const double dyz2 = dy * dy + dz * dz;  // as in row_chord
-      const double h2 = r2 - dyz2;
-      const double xc = h2 > 0.0 ? std::sqrt(h2) : 0.0;  // the crossings at I + 1/2 = c_x -+ xc
-      for (int side = -1; side <= 1; side += 2) {
-        const int base = int(std::floor(c[0] - 0.5 + side * xc));
-        for (int I = base - 1; I <= base + 2; ++I) {
-          const int Ic = std::min(std::max(I, W.lo[0]), W.hi[0]);  // a clipped row: its end node
-          const double dx = (Ic + 0.5) - c[0];
-          m = std::min(m, std::fabs(dx * dx + dyz2 - r2) * den);
-        }
-      }
+      int a = 0, b = -1;
+      const bool has = row_chord(W, s.x, s.r, J, K, a, b);
+      m2 = std::min(m2, row_margin2(W, s.x, s.r, J, K, has, a, b));
     }
-  }
-  return std::max(0.0, m - 1e-9 * (1.0 + s.r));
+  return margin_from(m2, s.r);
 }
 
 void sync_owner_ghosts(Lattice& L) {

@@ -205,17 +205,20 @@ struct FlagScratch {  // reusable work space of update_flags (no per-step alloca
   std::vector<int> moved;
   std::vector<int> cell_start, cell_items;
 };
+// margin (optional, resized to new_s.size()): footprint_margin of every sphere flagged (each moved
+// sphere on the incremental path, computed on its row walk at no extra root; all on the full path).
 bool update_flags(Lattice& L, const SphereSet& old_s, const SphereSet& new_s, std::vector<ClearedNode>& uncovered,
-                  std::vector<std::size_t>& covered, FlagScratch& work);
+                  std::vector<std::size_t>& covered, FlagScratch& work, std::vector<double>* margin = nullptr);
 
 // Footprint margin of sphere s (lattice units): a lower bound of the distance its centre may move,
 // radius unchanged, before any interior node crosses its surface, i.e. before its footprint
 // (the nodes strictly inside, the test of for_sphere_rows) changes. A node at distance D from
 // the centre stays on its side while the centre moves by less than |D - r| (triangle
 // inequality), so the margin is the least |D - r| over the nodes; per row (J,K) of the sphere's
-// window only the nodes next to the two surface crossings (and the window ends) can be the
-// nearest, and nodes outside the window are >= 1 away. Cheap bound without a root per node:
-// |D - r| >= min(1, |D^2 - r^2| / (2r + 1)); less 1e-9 (1 + r) so that the floating-point
+// window only the ends of the row's chord and their outer neighbours (or, without a chord, the
+// node nearest to the centre) can be the nearest (D is monotone on either side of the centre),
+// and nodes outside the window are >= 1 away. Cheap bound without a root per node:
+// |D - r| >= min(1, |D^2 - r^2| / (2r + 1)) (D <= r + 1; beyond, |D - r| >= 1); less 1e-9 (1 + r) so that the floating-point
 // membership test cannot flip either. 0 where the window comes within 2 nodes of a whole
 // period (the flagging's full path). The caller skips the flagging of a sphere that moved by
 // less than its margin since the owner field was computed: a step in which no footprint
