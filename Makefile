@@ -1,7 +1,7 @@
 # Entry points. `make demo` and `make test` run on a fresh machine (as root): they
 # build or reuse the Debian 13 runtime (containers/build-root) and run inside it.
 # Inside an image (Containerfile / Apptainer) call the *-inside targets directly.
-.PHONY: demo quick test build build-inside test-inside demo-inside quick-inside shell clean
+.PHONY: demo quick test build build-inside test-inside demo-inside quick-inside shell clean bench-venv bench-venv-inside
 
 demo:
 	containers/host-deps
@@ -22,6 +22,19 @@ build:
 shell:
 	containers/host-deps
 	containers/run bash
+
+# lbmpy for bench/bench_lbm.py's comparison (pinned: bench/requirements-lbmpy.txt) in a venv
+# build/bench-venv on top of the runtime's packages; then
+#   containers/run build/bench-venv/bin/python bench/bench_lbm.py
+# The host's CA bundle is passed to pip (networks with a TLS-inspecting proxy).
+bench-venv:
+	containers/host-deps
+	mkdir -p build && cp /etc/ssl/certs/ca-certificates.crt build/host-ca.crt
+	containers/run make bench-venv-inside
+
+bench-venv-inside:
+	python3 -m venv --system-site-packages build/bench-venv
+	build/bench-venv/bin/pip install $(if $(wildcard build/host-ca.crt),--cert build/host-ca.crt) -r bench/requirements-lbmpy.txt
 
 BUILD ?= build
 JOBS ?= 2

@@ -2,19 +2,24 @@
 """LBM core benchmark (issue 8), everything for one thread count measured in ONE process,
 interleaved repeat by repeat (the host is shared and noisy: only same-process ratios count):
 
-  * kernel-shaped bandwidth test (lbmcore.bandwidth_test, C++/OpenMP): 19 SoA arrays read and
-    19 written per node, two blocks of the padded lattice size; GB/s counting 456 B per node
-    (read + write + write-allocate). In-place roofline = GB/s / 304 B (19 x 8 read + 19 x 8
-    written: AA pattern, one copy of the populations). Also the in-place copy itself
-    (pattern 'inplace', 304 B per node) for reference.
+  * the roofline: the in-place copy of the same 19 arrays (lbmcore.bandwidth_test pattern
+    'inplace': one block of the padded lattice size, every population read and written back,
+    no arithmetic), in MLUPS; the AA kernel moves exactly these bytes (304 B per node in
+    double), so no kernel of this layout can beat it. The kernel is reported as a fraction of it.
+    For reference also the kernel-shaped two-block test (pattern 'kernel', 456 B per node counted:
+    read + write + write-allocate of a two-grid kernel), whose GB/s / 304 B the older tables
+    called the roofline: on hosts whose prefetchers do not follow its 38 streams it reads below
+    the copy rate, and fractions above 100 % of it came out.
   * our kernel, 60 x 60 x 350 nodes, no-slip bottom, constant-pressure top, x/y periodic:
     fluid only, and with 1000 moving spheres (d/dx = 10, BCC, solid fraction ~0.6 in the
     lower 70 %, positions changed every step, BFL links).
   * lbmpy's generated D3Q19 TRT kernel (bench/lbmpy_kernel.py) on the same box, variants
     {aa, pull} x {AVX-512, AVX} (pystencils' explicit SIMD), the best one is compared.
 
-  build/bench-venv/bin/python bench/bench_lbm.py [--repeats 5] [--steps 10] [--threads 1,2]
+  make bench-venv      # once: lbmpy + pystencils pinned (bench/requirements-lbmpy.txt) in build/bench-venv
+  containers/run build/bench-venv/bin/python bench/bench_lbm.py [--repeats 5] [--steps 10] [--threads 1,2]
       [--module-dir build/python] [--no-lbmpy] [--variants aa:avx512,aa:avx,pull:avx512,pull:avx]
+Without lbmpy importable the script stops and names that command (--no-lbmpy: skip the comparison).
 Threads via OMP_NUM_THREADS (set before lbmcore/lbmpy load), so the script runs one child
 process per thread count. Prints a markdown table; --json FILE also writes the raw numbers.
 """
@@ -120,6 +125,8 @@ def run_one(threads, repeats, steps, variants):
         T["spheres"].append(time.perf_counter() - t0)
         tm = fs.timings()
         phases.append({k: 1e3 * tm[k] / steps for k in ("flagging", "links", "sphere_bc", "kernel", "faces", "guard")})
+        if "spheres_reflagged" in tm:  # builds with footprint margins
+            T.setdefault("reflagged", []).append(tm["spheres_reflagged"] / steps)
     out = {"threads": threads, "repeats": repeats, "steps": steps, "n_spheres": len(r), "n_links": fs.n_links(),
            "solid_fraction_lower70": float(fs.solid_field()[:, :, : int(0.7 * NZ)].mean())}
     out["GBps"] = med(T["bw"])
@@ -134,10 +141,12 @@ def run_one(threads, repeats, steps, variants):
     out["fluid_ms"] = 1e3 * med(T["fluid"]) / steps
     out["spheres_ms"] = 1e3 * med(T["spheres"]) / steps
     out["spheres_over_fluid"] = out["spheres_ms"] / out["fluid_ms"]
-    out["fraction_roofline"] = out["fluid_MLUPS"] / out["roofline_inplace_MLUPS"]
-    # per-repeat ratios (same repeat, adjacent in time) are less noisy than ratios of medians
+    # roofline = the in-place copy rate (per-repeat ratios: same repeat, adjacent in time, are
+    # less noisy than ratios of medians)
+    out["fraction_roofline"] = out["fluid_MLUPS"] / out["inplace_copy_MLUPS"]
     out["fraction_roofline_per_repeat_median"] = med(
-        [nodes * steps / tf / 1e6 / (g * 1e9 / B_IN_PLACE / 1e6) for tf, g in zip(T["fluid"], T["bw"])])
+        [nodes * steps / tf / 1e6 / (g * 1e9 / B_IN_PLACE / 1e6) for tf, g in zip(T["fluid"], T["bw_inplace"])])
+    out["kernel_only_fraction_roofline"] = out["fluid_kernel_only_MLUPS"] / out["inplace_copy_MLUPS"]
     out["lbmpy_MLUPS"] = {v: mlups(T["lbmpy " + v]) for v in lb}
     out["lbmpy_errors"] = lb_err
     if lb:
@@ -148,6 +157,8 @@ def run_one(threads, repeats, steps, variants):
         out["kernel_only_over_lbmpy_per_repeat_median"] = med(
             [tb / tf for tf, tb in zip(T["fluid_kernel"], T["lbmpy " + best])])
     out["ms_per_step_spheres"] = {k: med([ph[k] for ph in phases]) for k in phases[0]}
+    if "reflagged" in T:
+        out["reflagged_per_step"] = med(T["reflagged"])
     return out
 
 
@@ -165,6 +176,13 @@ def main():
     if a.repeats < 3:
         sys.exit("bench_lbm.py: error: --repeats = %d must be >= 3 (medians)" % a.repeats)
     variants = [] if a.no_lbmpy else [v for v in a.variants.split(",") if v]
+    if variants and not a.child:
+        try:
+            import lbmpy  # noqa: F401
+        except ImportError:
+            sys.exit("bench_lbm.py: error: lbmpy is not importable by " + sys.executable + "; install the pinned "
+                     "comparison with `make bench-venv` and run `containers/run build/bench-venv/bin/python "
+                     "bench/bench_lbm.py`, or pass --no-lbmpy")
     if a.child:
         print(json.dumps(run_one(a.child, a.repeats, a.steps, variants)))
         return
@@ -187,36 +205,39 @@ def main():
     print(f"box {NX}x{NY}x{NZ} (z- no-slip, z+ pressure, x/y periodic), median of {a.repeats} repeats x "
           f"{a.steps} steps, one process per thread count, measurements interleaved"
           + (f", lbmcore from {a.module_dir}" if a.module_dir else ""))
-    print("GB/s: kernel-shaped test, 19 arrays read + 19 written, 456 B/node; in-place roofline = GB/s / 304 B")
-    print("| threads | GB/s | roofline 304 B MLUPS | in-place copy MLUPS | ours fluid-only MLUPS | of roofline "
-          "(median / per-repeat) | ours 1000 spheres MLUPS | step time spheres / fluid-only | lbmpy best MLUPS "
-          "| ours / lbmpy (median / per-repeat) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("roofline: the in-place copy of the 19 population arrays (bandwidth_test 'inplace', 304 B/node); "
+          "'kernel-shaped GB/s': the two-block 38-stream test, for reference only")
+    print("| threads | roofline (in-place copy) MLUPS | ours fluid-only MLUPS | of roofline (median / per-repeat) "
+          "| ours 1000 spheres MLUPS | step time spheres / fluid-only | lbmpy best MLUPS "
+          "| ours / lbmpy (median / per-repeat) | kernel-shaped GB/s |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         lbs = f"{r['lbmpy_MLUPS'][r['lbmpy_best']]:.1f} ({r['lbmpy_best']})" if "lbmpy_best" in r else "n/a"
         rat = (f"{r['ours_over_lbmpy']:.2f} / {r['ours_over_lbmpy_per_repeat_median']:.2f}"
                if "lbmpy_best" in r else "n/a")
-        print(f"| {r['threads']} | {r['GBps']:.1f} | {r['roofline_inplace_MLUPS']:.1f} | {r['inplace_copy_MLUPS']:.1f} | "
+        print(f"| {r['threads']} | {r['inplace_copy_MLUPS']:.1f} | "
               f"{r['fluid_MLUPS']:.1f} | {100 * r['fraction_roofline']:.0f} % / "
               f"{100 * r['fraction_roofline_per_repeat_median']:.0f} % | {r['spheres_MLUPS']:.1f} | "
-              f"{r['spheres_over_fluid']:.2f} | {lbs} | {rat} |")
+              f"{r['spheres_over_fluid']:.2f} | {lbs} | {rat} | {r['GBps']:.1f} |")
     print("bulk kernel alone (our step minus the face copies; lbmpy's number is its bare kernel too):")
     for r in rows:
         k = r.get("kernel_only_over_lbmpy_per_repeat_median")
         print(f"  {r['threads']} threads: kernel-only {r['fluid_kernel_only_MLUPS']:.1f} MLUPS = "
-              f"{100 * r['fluid_kernel_only_MLUPS'] / r['roofline_inplace_MLUPS']:.0f} % of the 304 B roofline, "
+              f"{100 * r['kernel_only_fraction_roofline']:.0f} % of the roofline (in-place copy), "
               f"faces {r['fluid_faces_ms']:.2f} ms/step" + (f", kernel-only / lbmpy (per repeat) {k:.2f}" if k else ""))
     print("lbmpy variants (MLUPS, median):")
     for r in rows:
         print(f"  {r['threads']} threads: " + ", ".join(f"{k} {v:.1f}" for k, v in r["lbmpy_MLUPS"].items())
               + ("; errors: " + "; ".join(f"{k}: {v}" for k, v in r["lbmpy_errors"].items()) if r["lbmpy_errors"] else ""))
     print("ms per step with 1000 spheres (median):")
-    print("| threads | flagging | links | sphere BC | kernel | faces | guard | fluid-only step |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| threads | flagging | links | sphere BC | kernel | faces | guard | step with spheres | fluid-only step "
+          "| ns per link (sphere BC) | spheres re-flagged per step |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         m = r["ms_per_step_spheres"]
         print(f"| {r['threads']} | {m['flagging']:.2f} | {m['links']:.2f} | {m['sphere_bc']:.2f} | {m['kernel']:.2f} | "
-              f"{m['faces']:.2f} | {m['guard']:.2f} | {r['fluid_ms']:.2f} |")
+              f"{m['faces']:.2f} | {m['guard']:.2f} | {r['spheres_ms']:.2f} | {r['fluid_ms']:.2f} | "
+              f"{1e6 * m['sphere_bc'] / r['n_links']:.1f} | {r.get('reflagged_per_step', float('nan')):.0f} |")
     r0 = rows[0]
     print(f"spheres: {r0['n_spheres']}, solid fraction in the lower 70 %: {r0['solid_fraction_lower70']:.3f}, "
           f"links: {r0['n_links']}")
