@@ -11,9 +11,7 @@ differ by round-off only, ~1e-16 relative.)
 Each build runs in its own subprocess (same module name); prints max |a - b| per quantity and
 relative to the quantity's largest value; the verdict is IDENTICAL (bitwise), EQUAL TO ROUND-OFF
 (all within 1e-12 relative: e.g. the per-sphere force sums added in another order, the sphere
-links in the kernel's sweep) or DIFFERENT. With LBM_FUSED_LINKS=0 in the environment a build
-with the links in the kernel's sweep applies them all in the separate pass, in the order of the
-older builds (bitwise comparable at 1 thread).
+links in the kernel's sweep, LBM_FUSED_LINKS=1) or DIFFERENT.
 Also checks a version-2 checkpoint written by build a (if a writes v2) loads in build b and
 continues identically.
 """

@@ -180,14 +180,14 @@ void Fluid::build_faces() {
 
 void Fluid::build_kernel() {
   kernel_isa();  // an invalid LBM_ISA is reported here, at setup
-  // the sphere links go into the kernel's sweep, except with a pressure face on x or y (it
-  // must see the links of every layer before the kernel: those of the layers next to a z face
-  // are taken before the faces anyway, fused_layers), or with LBM_FUSED_LINKS=0 in the
-  // environment (all links in the separate pass; for comparisons)
-  bool separate = false;
-  for (int fidx = 0; fidx < 4; ++fidx) separate = separate || p_.faces[fidx].type == FaceType::Pressure;
+  // the sphere links: a separate pass over all layers before the pressure faces (default), or
+  // with LBM_FUSED_LINKS=1 in the environment inside the kernel's sweep (sphere_boundary.hpp;
+  // not faster on the host measured, NOTES-perf.md), except with a pressure face on x or y
+  // (it must see the links of every layer before the kernel; those of the layers next to a z
+  // face are taken before the faces anyway, fused_layers)
   const char* env = std::getenv("LBM_FUSED_LINKS");
-  if (env && std::string(env) == "0") separate = true;
+  bool separate = !(env && std::string(env) == "1");
+  for (int fidx = 0; fidx < 4; ++fidx) separate = separate || p_.faces[fidx].type == FaceType::Pressure;
   links_in_sweep_ = fused_layers(g_.nz, separate);
   const bool forced = accel_lat_[0] != 0.0 || accel_lat_[1] != 0.0 || accel_lat_[2] != 0.0;
   ForcingGuo fg;
@@ -247,6 +247,7 @@ std::string Fluid::startup_log() const {
   }
   o << "\nlbm: body acceleration = (" << p_.body_accel[0] << ", " << p_.body_accel[1] << ", " << p_.body_accel[2]
     << ") m/s^2; sphere links: " << (p_.interpolated_bb ? "linear interpolated bounce-back (BFL)" : "half-way bounce-back")
+    << (std::count(links_in_sweep_.begin(), links_in_sweep_.end(), 1) ? " in the kernel's sweep" : " in a separate pass")
     << ", refill: equilibrium, particle forces: " << (p_.average_forces ? "mean of the last two steps" : "last step") << "\n";
   if (!spheres_.empty()) {
     double dmin = 1e300, dmax = 0;

@@ -34,7 +34,7 @@ struct KernelStats {
 };
 
 constexpr int kFusedChunk = 16;    // layers per chunk of the static schedule with fused links
-constexpr int kLinkRowBlock = 8;   // rows per block of fused links
+constexpr int kLinkRowBlock = 8;   // rows per block of fused links (measured: 8, 16, a whole layer alike)
 struct FusedLinks {
   void (*rows)(const void* ctx, int k, int j0, int j1, int tid) = nullptr;  // links of rows j0 .. j1-1 of layer k
   const void* ctx = nullptr;
