@@ -15,6 +15,22 @@ def _fresh(shape, faces, pos, r, vel, om):
     return g
 
 
+def _assert_same_geometry(f, g, it, forces):
+    """f (incremental) and g (fresh) have the same solid nodes and links; with forces, from the
+    same equilibrium state one step without moving gives identical forces, torques and densities
+    (they are computed link by link from the owners)."""
+    assert np.array_equal(f.solid_field(), g.solid_field()), f"step {it}"
+    assert f.n_links() == g.n_links(), f"step {it}"
+    if forces:
+        f.set_equilibrium()
+        g.set_equilibrium()
+        f.step(1)
+        g.step(1)
+        assert np.array_equal(f.forces(), g.forces()), f"step {it}"
+        assert np.array_equal(f.torques(), g.torques()), f"step {it}"
+        assert np.array_equal(f.density_field(), g.density_field()), f"step {it}"
+
+
 def test_incremental_flagging_matches_full_flagging():
     shape = (24, 20, 28)
     faces = {4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()}  # x, y periodic; z walls
@@ -44,17 +60,7 @@ def test_incremental_flagging_matches_full_flagging():
         f.step(1)
         g = _fresh(shape, faces, pos * DX, r * DX, vel, om)
         g.step(1)
-        assert np.array_equal(f.solid_field(), g.solid_field()), f"step {it}"
-        assert f.n_links() == g.n_links(), f"step {it}"
-        if it % 4 == 3:
-            # same state on both, then one step without moving: identical forces and torques
-            f.set_equilibrium()
-            g.set_equilibrium()
-            f.step(1)
-            g.step(1)
-            assert np.array_equal(f.forces(), g.forces()), f"step {it}"
-            assert np.array_equal(f.torques(), g.torques()), f"step {it}"
-            assert np.array_equal(f.density_field(), g.density_field()), f"step {it}"
+        _assert_same_geometry(f, g, it, it % 4 == 3)
 
 
 def test_creeping_spheres_skip_flagging_and_match_full_flagging():
@@ -85,14 +91,6 @@ def test_creeping_spheres_skip_flagging_and_match_full_flagging():
         f.step(1)
         g = _fresh(shape, faces, pos * DX, r * DX, vel, None)
         g.step(1)
-        assert np.array_equal(f.solid_field(), g.solid_field()), f"step {it}"
-        assert f.n_links() == g.n_links(), f"step {it}"
-        if it % 8 == 7:
-            f.set_equilibrium()
-            g.set_equilibrium()
-            f.step(1)
-            g.step(1)
-            assert np.array_equal(f.forces(), g.forces()), f"step {it}"
-            assert np.array_equal(f.torques(), g.torques()), f"step {it}"
+        _assert_same_geometry(f, g, it, it % 8 == 7)
     reflagged = f.timings()["spheres_reflagged"]
     assert 0 < reflagged < 0.8 * 40 * ns, reflagged
