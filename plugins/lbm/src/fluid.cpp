@@ -355,6 +355,11 @@ void Fluid::update_geometry() {
   bool incremental = true;
   if (!same_set || !refl.empty()) {
     incremental = update_flags(L_, flag_ref_, flag_target_, uncovered_, covered_, flag_work_, &flag_margin_);
+    // in node order: the lists come in an order that depends on the threads' timing, and the
+    // footprint mass balance sums along them (deterministic results for any thread count)
+    std::sort(covered_.begin(), covered_.end());
+    std::sort(uncovered_.begin(), uncovered_.end(),
+              [](const ClearedNode& a, const ClearedNode& b) { return a.node < b.node; });
     if (incremental) covered_excess_mass(L_, covered_, ns, covered_mass_);
     refill_uncovered(L_, flagged_, uncovered_);  // old sphere (owner) velocity at the node
     if (incremental) balance_footprint_mass(L_, uncovered_, covered_, covered_mass_);
