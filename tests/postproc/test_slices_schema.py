@@ -101,3 +101,30 @@ def test_schema_validation_and_errors(tmp_path):
         schema.load_run(str(tmp_path))
     with pytest.raises(schema.SchemaError, match="not found"):
         schema.read_contacts(str(tmp_path / "contacts.parquet"))
+
+
+def test_reduced_record_of_a_run(tmp_path):
+    """postproc.records: the reduced record holds run.json unchanged, the time series and the
+    summary exactly as run_summary computes them from the raw files, the slice profiles, the
+    raw fluid profiles and the contact series; a second call replaces the folder."""
+    import json
+    import pandas as pd
+    from postproc import records, run_summary, schema, synthetic
+    run_dir = tmp_path / "run"
+    synthetic.make_run(str(run_dir), synthetic.base_meta(nu_0=0.62, eta=0.0025), t_end=0.6, dt=4e-3)
+    out = tmp_path / "rec"
+    s = records.reduce_run(str(run_dir), str(out))
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["run.json", "timeseries.csv", "summary.json", "grain_profiles.parquet", "fluid_profiles.parquet",
+         "contact_series.csv"])
+    assert (out / "run.json").read_bytes() == (run_dir / "run.json").read_bytes()
+    ts, _ = run_summary.analyse(schema.load_run(str(run_dir)))
+    back = pd.read_csv(out / "timeseries.csv")
+    np.testing.assert_allclose(back["tan_psi"], ts["tan_psi"], rtol=1e-12, equal_nan=True)
+    summ = json.loads((out / "summary.json").read_text())
+    assert summ["regime"] == s["regime"] == "dense" and summ["fails"] == 1.0
+    assert summ["t_trig"] == pytest.approx(s["t_trig"]) and np.isfinite(s["t_trig"])
+    c = pd.read_csv(out / "contact_series.csv")
+    assert {"Z", "a_c", "theta_c", "theta_sigma", "mu"} <= set(c.columns) and len(c) == 61
+    records.reduce_run(str(run_dir), str(out))
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".record.")]

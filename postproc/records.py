@@ -1,0 +1,84 @@
+"""Reduced per-run records: what the analysis of a run needs, small enough to commit
+(a few MB per run), made from its raw outputs (postproc/README.md).
+
+    python -m postproc.records RUN_DIR OUT_DIR
+
+OUT_DIR gets, atomically (temporary folder renamed at the end):
+
+| file | content |
+| --- | --- |
+| `run.json` | the run's run.json, unchanged (inputs, derived numbers, versions) |
+| `timeseries.csv` | run_summary.analyse's time series: t, eps_dot_zx, eps_dot_zz, eps_zx, eps_zz, tan_psi, vx_cm, vx_mid, nu, h_surface, p_f0, I_mid |
+| `summary.json` | run_summary.summary (regime, outcome, t_trig, t_fail, tan psi+, <R>, t_c, Eq. 23 check, ...) and the failure rules' parameters |
+| `grain_profiles.parquet` | observables.profiles on 4 d slices every d: t, z, z_mean, nu, vx, vy, vz |
+| `fluid_profiles.parquet` | the raw fluid profiles (one row per lattice layer per sample) |
+| `contact_series.csv` | per contact sample: t, Z, n_contacts, a_c, theta_c, theta_sigma, mu, sigma_zz |
+
+The raw grains and contacts files (every grain and contact at every sample) are not kept.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import sys
+import tempfile
+
+import numpy as np
+
+from . import failure, run_summary, schema
+from . import observables as ob
+
+__all__ = ["reduce_run"]
+
+
+def _clean(x):
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return float(x) if np.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
+
+
+def reduce_run(run_dir: str, out_dir: str) -> dict:
+    """Write the reduced record of run_dir into out_dir (module docstring); returns the summary."""
+    run = schema.load_run(run_dir)
+    ts, _ = run_summary.analyse(run)
+    summ = run_summary.summary(run) | {"rules": failure.RULES.as_dict(), "source": os.path.abspath(run_dir)}
+    parent = os.path.dirname(os.path.abspath(out_dir))
+    os.makedirs(parent, exist_ok=True)
+    tmp = tempfile.mkdtemp(prefix=".record.", dir=parent)
+    try:
+        shutil.copyfile(os.path.join(run_dir, "run.json"), os.path.join(tmp, "run.json"))
+        ts.to_csv(os.path.join(tmp, "timeseries.csv"), index=False)
+        with open(os.path.join(tmp, "summary.json"), "w") as fh:
+            json.dump(_clean(summ), fh, indent=1)
+        ob.profiles(run.grains, run.meta, step=run.d).to_parquet(os.path.join(tmp, "grain_profiles.parquet"),
+                                                                 index=False)
+        if run.fluid is not None:
+            run.fluid.to_parquet(os.path.join(tmp, "fluid_profiles.parquet"), index=False)
+        if run.contacts is not None and len(run.contacts):
+            z = ob.coordination_number(run.contacts, run.grains)
+            f = ob.fabric_series(run.contacts, run.grains)
+            s = ob.stress_series(run.contacts, run.grains, run.meta)
+            c = z.merge(f[["t", "a_c", "theta_c"]], on="t").merge(s[["t", "theta_sigma", "mu", "sigma_zz"]], on="t")
+            c.to_csv(os.path.join(tmp, "contact_series.csv"), index=False)
+        if os.path.isdir(out_dir):
+            shutil.rmtree(out_dir)
+        os.replace(tmp, out_dir)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return summ
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        print("usage: python -m postproc.records RUN_DIR OUT_DIR", file=sys.stderr)
+        sys.exit(2)
+    s = reduce_run(sys.argv[1], sys.argv[2])
+    print(f"records: {sys.argv[2]}: regime {s['regime']}, fails {s['fails']}, t_trig {s['t_trig']}, t_fail {s['t_fail']}")
