@@ -114,11 +114,7 @@ if args.resume and not resume:
 import runident  # noqa: E402  (cases/yade/runident.py: run identity, folder lock)
 
 ident = runident.identity(bed, meta, P, "liggghts", args.profile, args.theta)
-runident.lock_folder(out, die)           # one writer per run folder; every input is checked above
-if resume:
-    diffs = runident.differences(ckpt, ident)
-    if diffs:
-        runident.refuse_mismatch("avalanche.py", ckpt, diffs)
+runident.open_run_folder(out, ckpt, ident, resume, die)   # one writer; every input is checked above
 if not resume:
     for f in (ckpt, work):
         if f.exists():

@@ -440,11 +440,7 @@ def main(argv=None):
         print(f"avalanche.py: nothing to resume in {case}, starting from the bed", file=sys.stderr)
     import runident  # cases/yade/runident.py: run identity, folder lock
     ident = runident.identity(grains, meta, P, "openfoam", args.profile, args.theta)
-    runident.lock_folder(out, die)               # one writer per run folder; every input is checked above
-    if resume:
-        diffs = runident.differences(case, ident)
-        if diffs:
-            runident.refuse_mismatch("avalanche.py", case, diffs)
+    runident.open_run_folder(out, case, ident, resume, die)   # one writer; every input is checked above
     for f in ("run.json",):                      # a previous run's marker of completion
         (out / f).unlink(missing_ok=True)
     if not resume:

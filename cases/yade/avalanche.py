@@ -84,10 +84,7 @@ if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
 if resume:
-    runident.lock_folder(out, die)   # one writer per run folder, before anything in it is touched
-    diffs = runident.differences(ckpt, ident)
-    if diffs:
-        runident.refuse_mismatch("avalanche.py", ckpt, diffs)
+    runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
     state = json.loads((ckpt / "state.json").read_text())
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
         if int(part.name.split(".")[1]) >= state["parts"]:

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
-           "refuse_mismatch", "clear_stale_outputs", "lock_folder"]
+           "refuse_mismatch", "clear_stale_outputs", "lock_folder", "open_run_folder"]
 
 RUN_CONTROL = ("t_end", "checkpoint_wall_s", "progress_wall_s", "threads")
 RAW_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
@@ -115,3 +115,13 @@ def lock_folder(out: Path, die) -> None:
     fh.write(str(os.getpid()))
     fh.flush()
     _held.append(fh)
+
+
+def open_run_folder(out: Path, ckpt: Path, ident: dict, resume: bool, die, prog: str = "avalanche.py") -> None:
+    """What every driver does before it touches its run folder: take the lock, and on a resume
+    refuse (exit CHECKPOINT_MISMATCH) a checkpoint in `ckpt` that belongs to another run."""
+    lock_folder(out, die)
+    if resume:
+        diffs = differences(ckpt, ident)
+        if diffs:
+            refuse_mismatch(prog, ckpt, diffs)
