@@ -276,7 +276,6 @@ def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
 
 def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules):
     """Steps 2-4 of analyse_failure, after the regime (step 1)."""
-
     if out["regime"] != "dense":
         if out["regime"] != "rest":
             out["fails"] = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
@@ -309,9 +308,7 @@ def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, 
             out |= {"t_trig": tc, "nu_trig": float(np.interp(tc, t, nu)),
                     "eps_zx_trig": float(np.interp(tc, t, ezx))}
             break
-    i_dec = _index_at(t, out["t_trig"]) if np.isfinite(out["t_trig"]) else (
-        _index_at(t, out["t_fail"]) if np.isfinite(out["t_fail"]) else None)
-    if i_dec is None:     # no failure found: does the bed go on moving (undecided) or stop?
+    if not (np.isfinite(out["t_trig"]) or np.isfinite(out["t_fail"])):   # no failure: undecided, or stops?
         f_end = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
         out["fails"] = 0.0 if f_end == 0.0 else np.nan
         out["t_creep_end"] = float(t[-1])
