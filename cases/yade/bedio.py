@@ -131,9 +131,23 @@ def check_bed(grains, meta):
     missing = [c for c in COLUMNS if c not in grains.columns]
     if missing:
         raise ValueError(f"bed: missing columns {missing} (need {COLUMNS})")
+    if not isinstance(meta, dict):
+        raise ValueError(f"bed: the json must be an object with keys {REQUIRED_KEYS}, got {type(meta).__name__}")
     missing = [k for k in REQUIRED_KEYS if k not in meta]
     if missing:
         raise ValueError(f"bed: missing json keys {missing} (need {REQUIRED_KEYS})")
+    for k in ("L_x", "L_y", "z_base", "H_s", "nu_0", "d_mean"):
+        v = meta[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+            raise ValueError(f"bed: json key {k} must be a finite number, got {v!r}")
+    for k in ("N_mobile", "N_fixed"):
+        if isinstance(meta[k], bool) or not isinstance(meta[k], int):
+            raise ValueError(f"bed: json key {k} must be an integer, got {meta[k]!r}")
+    if "format" in meta and meta["format"] != FORMAT:
+        raise ValueError(f"bed: format {meta['format']!r} is not {FORMAT!r}")
+    for c in ("x", "y", "z", "r"):
+        if not np.all(np.isfinite(grains[c].to_numpy(dtype=float))):
+            raise ValueError(f"bed: column {c} holds a non-finite value (row {int(np.argmin(np.isfinite(grains[c])))})")
     fixed = grains["fixed"].to_numpy(dtype=bool)
     if int(fixed.sum()) != meta["N_fixed"] or int((~fixed).sum()) != meta["N_mobile"]:
         raise ValueError(f"bed: N_fixed/N_mobile = {meta['N_fixed']}/{meta['N_mobile']} but the table has "

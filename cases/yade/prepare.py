@@ -148,7 +148,7 @@ def load_profile(name, overrides=()):
 
 def code_version():
     try:
-        p = subprocess.run(["git", "-c", "safe.directory=*", "-C", str(HERE), "describe", "--always", "--dirty"],
+        p = subprocess.run(["git", "-c", "core.fsmonitor=false", "-C", str(HERE), "describe", "--always", "--dirty"],
                            capture_output=True, text=True, timeout=30)
         return p.stdout.strip() or "unknown"
     except (OSError, subprocess.SubprocessError):

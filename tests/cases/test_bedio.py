@@ -172,3 +172,27 @@ def test_table_not_serialisable_leaves_nothing(tmp_path):
     with pytest.raises(Exception):
         bedio.write_table(tmp_path / "t.parquet", df)
     assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("change, words", [
+    (lambda df, m: m.update(L_x=None), "L_x must be a finite number"),
+    (lambda df, m: m.update(H_s="0.01"), "H_s must be a finite number"),
+    (lambda df, m: m.update(N_mobile=3.5), "N_mobile must be an integer"),
+    (lambda df, m: m.update(format="other/2"), "format 'other/2'"),
+    (lambda df, m: df.__setitem__("z", df["z"].where(df.index != 5, np.nan)), "column z holds a non-finite"),
+])
+def test_a_bed_that_lies_is_refused(tmp_path, change, words):
+    """bedio.check_bed checks the json (types, format; counts and positions were checked before)
+    and refuses non-finite coordinates, on writing and on reading."""
+    df, meta = make_bed()
+    bedio.write_bed(tmp_path, "ok", df, meta)
+    change(df, meta)
+    with pytest.raises(ValueError, match=words):
+        bedio.check_bed(df, meta)
+    import json
+    good = json.loads((tmp_path / "ok.json").read_text())
+    (tmp_path / "ok.json").write_text("null")
+    with pytest.raises(ValueError, match="must be an object"):
+        bedio.read_bed(tmp_path / "ok.parquet")
+    (tmp_path / "ok.json").write_text(json.dumps(good))
+    bedio.read_bed(tmp_path / "ok.parquet")

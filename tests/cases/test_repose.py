@@ -31,10 +31,12 @@ def pocket_bed(folder):
     base = [(cx + R / math.sqrt(3), cy - R), (cx + R / math.sqrt(3), cy + R), (cx - 2 * R / math.sqrt(3), cy)]
     rows = [dict(id=i, x=x, y=y, z=R, r=R, fixed=True) for i, (x, y) in enumerate(base)]
     rows.append(dict(id=3, x=cx, y=cy, z=R + h, r=R, fixed=False))
-    meta = dict(L_x=L, L_y=L, z_base=2 * R, H_s=3 * R, nu_0=0.5, N_mobile=1, N_fixed=3, d_mean=2 * R, seed=0,
+    meta = dict(L_x=L, L_y=L, z_base=2 * R, H_s=3 * R, nu_0=0.0, N_mobile=1, N_fixed=3, d_mean=2 * R, seed=0,
                 preparation={"test": "sphere in a pocket of three"}, code_version="test")
     import pandas as pd
-    return bedio.write_bed(folder, "bed_pocket", pd.DataFrame(rows), meta)[0]
+    df = pd.DataFrame(rows)
+    meta["nu_0"] = bedio.bed_packing_fraction(df, meta)
+    return bedio.write_bed(folder, "bed_pocket", df, meta)[0]
 
 
 def run(args):
