@@ -38,7 +38,7 @@ if key in PP:
         elif fig == "04":
             PP[key](runs[0], runs[1], out_base)
         elif fig == "21":   # theta_r of the dry tilting tests when the workflow ran them (as model_fit)
-            rep = [wfutil.repose_angle(json.load(open(p))) for p in data_inputs if p.endswith("repose.json")]
+            rep, _ = wfutil.repose_angles([json.load(open(p)) for p in data_inputs if p.endswith("repose.json")])
             PP[key](runs, out_base, theta_r_deg=sum(rep) / len(rep) if rep else None)
         else:
             PP[key](runs, out_base)

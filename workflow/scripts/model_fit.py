@@ -30,14 +30,8 @@ tab = pd.DataFrame([{"nu_0": r["nu_0"], "theta_deg": r["theta_deg"], "regime": r
                      "fails": num(r["fails"]), "tan_psi_plus": num(r["tan_psi_plus"]), "R_mean": num(r["R_mean"]),
                      "eps_zx_trig": num(r["eps_zx_trig"])} for r in runs],
                    columns=["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "R_mean", "eps_zx_trig"])
-reps = [json.load(open(p)) for p in smk.input.repose]
-stops = [r["theta_stop_deg"] for r in reps if wfutil.is_finite(r.get("theta_stop_deg"))]
-if stops or not reps:   # theta_r of Eqs. 41/42: the material's stop angle
-    C = fit_constants(tab, stops, theta_main=float(smk.params.theta_main))
-else:                   # no stop angle measured (older repose.json, repose_stop false): the start angles
-    C = fit_constants(tab, [r.get("theta_start_deg", r["theta_r_deg"]) for r in reps],
-                      theta_main=float(smk.params.theta_main),
-                      theta_r_method="start angle of the dry tilting tests (no stop angle measured), mean over beds")
+rep, how = wfutil.repose_angles([json.load(open(p)) for p in smk.input.repose])
+C = fit_constants(tab, rep, theta_main=float(smk.params.theta_main), theta_r_method=how)
 
 wfutil.write_json(smk.output[0], {"backend": smk.wildcards.backend, "theta_main": float(smk.params.theta_main),
                                   "n_runs": len(runs), "constants": C})

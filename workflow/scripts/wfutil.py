@@ -23,11 +23,15 @@ IMPLEMENTED_BACKENDS = ("yade", "liggghts", "openfoam")
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 
 
-def repose_angle(rep: dict) -> float:
-    """theta_r of a repose.json for Eqs. 41/42: the material's stop angle (theta_stop_deg)
-    when the dry tilting test measured one, else its start angle."""
-    v = rep.get("theta_stop_deg")
-    return float(v) if is_finite(v) else float(rep.get("theta_start_deg", rep["theta_r_deg"]))
+def repose_angles(reps: list[dict]) -> tuple[list[float], str]:
+    """theta_r values for Eqs. 41/42 from the dry tilting tests' repose.json contents, and what
+    they are: the material's stop angles (theta_stop_deg) where measured; only when none was,
+    the beds' start angles. model_fit and figure 21 both take theta_r from here."""
+    stops = [float(r["theta_stop_deg"]) for r in reps if is_finite(r.get("theta_stop_deg"))]
+    if stops or not reps:
+        return stops, "stop angle of the dry tilting tests (repose.py), mean over beds"
+    return ([float(r.get("theta_start_deg", r["theta_r_deg"])) for r in reps],
+            "start angle of the dry tilting tests (no stop angle measured), mean over beds")
 
 
 class ConfigError(ValueError):
