@@ -71,6 +71,7 @@ import bedio  # noqa: E402
 import demscene  # noqa: E402  (bed checks shared with the YADE case)
 
 bed, meta = demscene.load_bed(args.bed, die)
+demscene.check_time_step(bed, P, die)
 
 G = demscene.run_geometry(meta, P, args.theta)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))

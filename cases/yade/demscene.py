@@ -44,6 +44,34 @@ def check_overlaps(bed, meta, die):
             m_, f_ = bad[0]
             die(f"grain {int(mob.id.iloc[m_])} overlaps base grain {int(fix.id.iloc[f_])} by more than a radius "
                 f"(centre distance {dist[m_, f_]:.3g} m < {fix.r.iloc[f_]:.3g} m)")
+    # mobile pairs overlapping by more than the smaller radius (centre distance < larger
+    # radius): no prepared bed has them (its overlaps are ~1e-4 d); YADE would start with
+    # forces ~ kn r and blow the bed apart, or its collider abort
+    X, R = mob[["x", "y", "z"]].to_numpy(), mob.r.to_numpy()
+    for lo in range(0, len(X), 256):
+        d = X[lo:lo + 256, None, :] - X[None, :, :]
+        for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
+            d[..., a] -= L * np.round(d[..., a] / L)
+        dist = np.linalg.norm(d, axis=2)
+        rows = np.arange(lo, min(lo + 256, len(X)))
+        dist[rows - lo, rows] = np.inf
+        bad = np.argwhere(dist < np.maximum(R[lo:lo + 256, None], R[None, :]))
+        if len(bad):
+            i, j = bad[0][0] + lo, bad[0][1]
+            die(f"grains {int(mob.id.iloc[i])} and {int(mob.id.iloc[j])} overlap by more than the smaller radius "
+                f"(centre distance {dist[i - lo, j]:.3g} m < {max(R[i], R[j]):.3g} m): not a prepared bed")
+
+
+def check_time_step(bed, P, die):
+    """The DEM step must resolve the shortest contact: the undamped duration of a contact
+    between the two lightest grains, t_c = pi sqrt(m_min / (2 kn)), must be >= 10 dt_dem
+    (the paper used ~12-15 steps per contact; the profiles use 11.8). Calls die(message)."""
+    r_min = float(bed.r[~bed.fixed].min()) if (~bed.fixed).any() else float(bed.r.min())
+    m_min = P["rho_s"] * 4.0 / 3.0 * np.pi * r_min ** 3
+    t_c = np.pi * np.sqrt(m_min / (2.0 * P["kn"]))
+    if P["dt_dem"] > t_c / 10.0:
+        die(f"dt_dem = {P['dt_dem']:.3g} s is too long for kn = {P['kn']:.3g} N/m: allowed <= t_c/10 = "
+            f"{t_c / 10:.3g} s (t_c = pi sqrt(m_min/(2 kn)) = {t_c:.3g} s, lightest grain {m_min:.3g} kg)")
 
 
 def build_scene(bed, meta, P, height):

@@ -175,6 +175,9 @@ lo, hi = P["nu_range"]
 for v in targets:
     if not lo <= v <= hi:
         fail(f"--nu0 = {v} outside the allowed range [{lo}, {hi}] of profile {P['name']}")
+    if abs(round(v, 3) - v) > 1e-9:
+        fail(f"--nu0 = {v} has more than 3 decimals; allowed: at most 3 (beds are named by nu_0, "
+             f"{bedio.bed_stem(v)} would hold another target's name)")
 out = Path(args.out)
 if not out.parent.is_dir():
     fail(f"--out = {args.out}: parent folder {out.parent} does not exist")

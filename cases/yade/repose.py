@@ -73,6 +73,7 @@ import bedio  # noqa: E402
 import demscene  # noqa: E402
 
 bed, meta = demscene.load_bed(args.bed, die)
+demscene.check_time_step(bed, P, die)
 d = meta["d_mean"]
 v_flow = P["repose_v_flow"] * math.sqrt(P["g"] * d)
 

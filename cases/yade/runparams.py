@@ -21,9 +21,9 @@ RANGES = {
     "rho_f": (0, math.inf, False), "eta": (0, math.inf, False), "rho_s": (0, math.inf, False),
     "g": (0, math.inf, True), "mu_s": (0, 10, True), "kn": (0, math.inf, False), "gamma_n": (0, math.inf, True),
     "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
-    "sample_grains": (0, math.inf, False), "sample_fluid": (0, math.inf, False),
-    "sample_contacts": (0, math.inf, False), "checkpoint_wall_s": (0, math.inf, False),
-    "progress_wall_s": (0, math.inf, False), "threads": (1, 1024, True)}
+    "sample_grains": (0, 1e3, False), "sample_fluid": (0, 1e3, False),
+    "sample_contacts": (0, 1e3, False), "checkpoint_wall_s": (0, 1e7, False),
+    "progress_wall_s": (0, 1e7, False), "threads": (1, 1024, True)}
 
 
 def known_profiles():

@@ -105,6 +105,8 @@ def test_smoke_summary(smoke):
     (["--nu0", "abc"], "--nu0"),
     (["--set", "nosuch=1"], "--set"),
     (["--set", "margin_d=0.5"], "margin_d"),
+    # 0.5704 would be written as bed_nu0.57 over the bed of 0.57 (names hold 3 decimals)
+    (["--nu0", "0.57", "0.5704"], "--nu0 = 0.5704 has more than 3 decimals"),
 ])
 def test_bad_input(tmp_path, args, word):
     out = tmp_path / "out"

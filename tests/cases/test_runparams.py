@@ -22,6 +22,8 @@ def die(msg):
     ("interpolated=1", "interpolated must be true or false"),
     ("threads=2.5", "threads must be a whole number"),
     ("eta=abc", "eta must be a number"),
+    # a sampling interval of 1e300 s is finite but overflows the step count (OverflowError)
+    ("sample_grains=1e300", r"sample_grains = 1e\+300 must be in \(0, 1000.0\]"),
 ])
 def test_bad_values_are_refused(kv, words):
     with pytest.raises(Died, match=words):

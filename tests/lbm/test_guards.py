@@ -161,3 +161,17 @@ def test_lattice_too_large_refused(in_tmp):
                                          r"nodes must be <= 2\^31 - 1"):
         lbmcore.Fluid(p)
     assert os.listdir(in_tmp) == []
+
+
+def test_sphere_through_a_non_periodic_face_refused(in_tmp):
+    # z is bounded (no-slip floor, pressure top): a sphere must lie inside; touching the floor
+    # (a grain resting on it) is allowed; x, y are periodic: a sphere across them is wrapped
+    f = lbmcore.Fluid(params((8, 8, 8), 1.0, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.pressure_outlet()}))
+    r = 2e-3
+    f.set_spheres(np.array([[0.0005, 0.004, r]]), np.array([r]))          # across x-/x+, on the floor
+    for z in (r - 1e-4, 8 * DX - r + 1e-4, -0.01, 0.5):
+        with pytest.raises(ValueError, match=r"sphere 0: z = .* crosses the non-periodic faces of the box; "
+                                             r"allowed: r <= z <= 0.008 m - r"):
+            f.set_spheres(np.array([[0.004, 0.004, z]]), np.array([r]))
+    f.step(1)
+    assert os.listdir(in_tmp) == []

@@ -92,3 +92,20 @@ def test_names():
     assert wfutil.nu_tag(0.56) == "0.56" and wfutil.nu_tag(0.625) == "0.625" and wfutil.nu_tag(0.6) == "0.60"
     assert wfutil.theta_tag(26) == "26" and wfutil.theta_tag(26.5) == "26.5"
     assert wfutil.run_dir("paper", "yade", "0.63", "26") == "results/paper/yade/nu0.63_th26"
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"theta": float("nan")}, r"config\.grid\[0\]\.theta = nan: a finite angle with at most 2 decimals"),
+    ({"theta": 26.001}, r"config\.grid\[0\]\.theta = 26\.001: a finite angle with at most 2 decimals"),
+    ({"nu0": [0.57, float("nan")]}, r"config\.grid\[0\]\.nu0\[1\] = nan: a finite packing fraction"),
+    ({"nu0": [0.57, 0.5700000001]}, r"config\.grid\[0\]\.nu0\[1\] = 0\.5700000001: the same bed name nu0\.57 as nu0\[0\]"),
+    ({"theta_main": float("inf")}, r"config\.theta_main = inf: a finite angle"),
+])
+def test_names_that_would_collide_or_lie_are_refused(change, message):
+    # a NaN passes the schema's bounds (every comparison with NaN is false), 26.001 would run
+    # as th26.001 but 26.0000001 as th26 next to a real th26; two nu0 within 1e-9 share a bed
+    c = bad("smoke", **change)
+    if "theta" in change:
+        c["theta_main"] = change["theta"]
+    with pytest.raises(wfutil.ConfigError, match=message):
+        wfutil.check_config(c)

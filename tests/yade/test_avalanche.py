@@ -133,6 +133,8 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     (["--set", "d_over_dx=7.3"], "whole number"),
     (["--theta", "50"], "--theta"),
     (["--profile", "huge"], "--profile"),
+    # 3 steps per contact instead of >= 10: the contacts would not be resolved
+    (["--set", "dt_dem=4e-6"], "dt_dem = 4e-06 s is too long for kn = 1e+04 N/m: allowed <= t_c/10"),
 ])
 def test_bad_inputs(bed, tmp_path, extra, message):
     out = tmp_path / "run"
@@ -161,3 +163,20 @@ def test_missing_bed_and_overlap(bed, tmp_path):
     p = run(tmp_path / "bad.parquet", tmp_path / "run2")
     assert p.returncode != 0 and "overlaps base grain" in p.stderr, p.stderr[-1500:]
     assert not (tmp_path / "run2").exists()
+
+
+def test_heavily_overlapping_grains_refused(bed, tmp_path):
+    # two mobile grains nearly on top of each other (a corrupted or hand-edited bed): refused
+    # in one line before YADE builds the scene, nothing written
+    import sys
+    sys.path.insert(0, str(REPO / "cases" / "yade"))
+    import bedio
+    g, meta = bedio.read_bed(bed)
+    g = g.copy()
+    mob = g.index[~g.fixed]
+    g.loc[mob[1], ["x", "y", "z"]] = g.loc[mob[0], ["x", "y", "z"]].to_numpy() + [0.3 * g.loc[mob[0], "r"], 0, 0]
+    bedio.write_bed(tmp_path, "bad", g, dict(meta))
+    p = run(tmp_path / "bad.parquet", tmp_path / "run")
+    errs = [l for l in p.stderr.splitlines() if "error:" in l]
+    assert p.returncode != 0 and len(errs) == 1 and "overlap by more than the smaller radius" in errs[0], p.stderr[-1500:]
+    assert not (tmp_path / "run").exists()

@@ -89,9 +89,22 @@ def check_config(config: dict) -> None:
     if rb is not None and rb not in config["backends"]:
         errs.append(f"  config.reference_backend = {rb!r}: must be one of backends {config['backends']}")
     for i, g in enumerate(config["grid"]):
+        if not math.isfinite(g["theta"]) or abs(round(g["theta"], 2) - g["theta"]) > 1e-9:
+            errs.append(f"  config.grid[{i}].theta = {g['theta']!r}: a finite angle with at most 2 decimals "
+                        f"(runs are named by theta)")
+        tags = {}
         for j, v in enumerate(g["nu0"]):
-            if abs(round(v, 3) - v) > 1e-9:
-                errs.append(f"  config.grid[{i}].nu0[{j}] = {v!r}: at most 3 decimals (beds are named by nu0)")
+            if not math.isfinite(v) or abs(round(v, 3) - v) > 1e-9:
+                errs.append(f"  config.grid[{i}].nu0[{j}] = {v!r}: a finite packing fraction with at most "
+                            f"3 decimals (beds are named by nu0)")
+            elif nu_tag(v) in tags:
+                errs.append(f"  config.grid[{i}].nu0[{j}] = {v!r}: the same bed name nu{nu_tag(v)} as "
+                            f"nu0[{tags[nu_tag(v)]}]; list each bed once")
+            else:
+                tags[nu_tag(v)] = j
+    tm = config.get("theta_main", 26)
+    if not math.isfinite(tm) or abs(round(tm, 2) - tm) > 1e-9:
+        errs.append(f"  config.theta_main = {tm!r}: a finite angle with at most 2 decimals")
     ths = [theta_tag(g["theta"]) for g in config["grid"]]
     if len(set(ths)) != len(ths):
         errs.append(f"  config.grid: theta listed twice ({ths}); merge the nu0 lists")
