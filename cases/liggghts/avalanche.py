@@ -253,8 +253,14 @@ def run_segment(n0, nsteps, last):
     text = log.read_text(errors="replace")
     err = [l for l in text.splitlines() if l.startswith("ERROR")]
     if p.returncode != 0 or err:
-        die(f"liggghts-lbm failed in the segment from step {n0} (status {p.returncode}): "
-            + (err[0] if err else text[-500:]) + f" (log: {log})")
+        reason = (err[0] if err else text[-500:].replace("\n", " ")).strip()
+        # run.json says "failed" with the reason (the committed samples stay in checkpoint/)
+        bedio.write_json(out / "run.json", {"status": "failed", "backend": "liggghts", "profile": args.profile,
+                                            "bed": str(args.bed), "theta_deg": args.theta, "parameters": P,
+                                            "t_end": n0 * dt, "error": reason})
+        print(f"avalanche.py: error: liggghts-lbm failed in the segment from step {n0} (status {p.returncode}): "
+              f"{reason} (log: {log})", file=sys.stderr)
+        sys.exit(1)
     m = re.findall(r"^LBMSTATS (\S+) (\S+) (\S+) (\S+) (\S+) (\S+)$", text, re.M)[-1]
     loop = float(re.findall(r"^Loop time of (\S+)", text, re.M)[-1])
     outpt = re.findall(r"^Outpt\s+time \(%\) = (\S+)", text, re.M)

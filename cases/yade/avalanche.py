@@ -300,20 +300,38 @@ if os.environ.get("DISPLAY") and not yade_runtime.opts.nogui:
 
 t_run0 = time.time()
 fluid0, coupling0 = fluid.timeFluid, fluid.timeCoupling   # saved with the scene: a resumed run starts > 0
-O.run(max(0, n_end - O.iter), True)
+
+
+def assemble_outputs():
+    """The raw tables from the checkpointed parts + the samples since (written atomically)."""
+    write_parts()
+    for name, final, cols in (("grains", "grains.parquet", G_COLS), ("fluid", "fluid_profiles.parquet", F_COLS),
+                              ("contacts", "contacts.parquet", C_COLS)):
+        parts = sorted((ckpt / "parts").glob(f"{name}.*.parquet"))
+        df = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True) if parts else frame([], cols)
+        if name == "contacts":   # deterministic row order (the interaction container's is not)
+            df = df.sort_values(["t", "id1", "id2"], kind="stable", ignore_index=True)
+        bedio.write_table(out / final, df)
+
+
+try:
+    O.run(max(0, n_end - O.iter), True)
+except RuntimeError as e:
+    # the fluid aborted (Mach above mach_abort, a non-finite value) or another engine failed:
+    # the samples taken so far become the outputs (to see what went wrong), run.json says
+    # "failed" with the reason (never left "running"), one line on stderr, exit status 1
+    reason = str(e).replace("LBMFluidEngine: ", "fluid: ").splitlines()[0]
+    assemble_outputs()
+    bedio.write_json(out / "run.json", {**run_inputs("failed"), "t_end": O.time, "error": reason,
+                                        "wall_time_s": wall_before + time.time() - t_run0, "resumed": bool(resume)})
+    print(f"avalanche.py: error: the run failed at t = {O.time:.6g} s: {reason}", file=sys.stderr)
+    sys.exit(1)
 wall_run = time.time() - t_run0
 time_fluid, time_coupling = fluid.timeFluid - fluid0, fluid.timeCoupling - coupling0
 
 # final sample at t_end, then assemble the outputs: parts (checkpointed) + the rest
 take_samples(O.iter)
-write_parts()
-for name, final, cols in (("grains", "grains.parquet", G_COLS), ("fluid", "fluid_profiles.parquet", F_COLS),
-                          ("contacts", "contacts.parquet", C_COLS)):
-    parts = sorted((ckpt / "parts").glob(f"{name}.*.parquet"))
-    df = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True) if parts else frame([], cols)
-    if name == "contacts":   # deterministic row order (the interaction container's is not)
-        df = df.sort_values(["t", "id1", "id2"], kind="stable", ignore_index=True)
-    bedio.write_table(out / final, df)
+assemble_outputs()
 
 run = {**run_inputs("done"), "t_end": O.time,
        "wall_time_s": wall_before + wall_run,

@@ -351,7 +351,12 @@ void FixLbmFluid::fluid_step()
   } catch (const std::exception &e) {
     char buf[64];
     snprintf(buf, sizeof buf, " (DEM step " BIGINT_FORMAT ")", update->ntimestep);
-    error->one(FLERR, (std::string("fix lbm/fluid: ") + e.what() + buf).c_str());
+    const std::string msg = std::string("fix lbm/fluid: ") + e.what() + buf;
+    // error->one writes to the screen, whose buffer MPI_Abort discards when stdout is a
+    // file: the reason goes to stderr first (unbuffered), as an ERROR line
+    fprintf(stderr, "ERROR: %s\n", msg.c_str());
+    fflush(stderr);
+    error->one(FLERR, msg.c_str());
   }
   const auto t2 = Clock::now();
   timeFluid_ += seconds(t1, t2);

@@ -180,3 +180,17 @@ def test_heavily_overlapping_grains_refused(bed, tmp_path):
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
     assert p.returncode != 0 and len(errs) == 1 and "overlap by more than the smaller radius" in errs[0], p.stderr[-1500:]
     assert not (tmp_path / "run").exists()
+
+
+def test_fluid_abort_marks_the_run_failed(bed, tmp_path):
+    # g = 3000 m/s2 drives the fluid past Mach 0.3 within a millisecond: one error line, exit
+    # status 1, run.json "failed" with the reason (never left "running"), samples kept
+    out = tmp_path / "run"
+    p = run(bed, out, "--set", "g=3000", "--set", "t_end=0.05")
+    errs = [l for l in p.stderr.splitlines() if "avalanche.py: error:" in l]
+    assert p.returncode == 1 and len(errs) == 1 and "Mach number" in errs[0], p.stderr[-1500:]
+    assert "Traceback" not in p.stderr
+    import json
+    r = json.loads((out / "run.json").read_text())
+    assert r["status"] == "failed" and "Mach" in r["error"] and 0 < r["t_end"] < 0.05
+    assert (out / "grains.parquet").exists()
