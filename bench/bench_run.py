@@ -71,7 +71,7 @@ def synthetic_bed(layers=24):
 
 def run_backend(backend, bed, out, a):
     sets = ["--set", f"t_end={a.t_end}", "--set", f"threads={a.threads}",
-            "--set", "checkpoint_wall_s=1e9", "--set", "progress_wall_s=1e9"]
+            "--set", "checkpoint_every=1000", "--set", "progress_wall_s=1e9"]
     common = ["--bed", str(bed), "--profile", a.profile, "--theta", str(a.theta), "--out", str(out)] + sets
     if backend == "yade":
         cmd = ["yade"] + (["-j", str(a.yade_j)] if a.yade_j else []) + ["-n", "-x", "cases/yade/avalanche.py"] + common

@@ -13,7 +13,10 @@ Run inside the runtime (containers/run). Parameters: cases/yade/run_profiles/<pr
 
 How: the bed becomes a LIGGGHTS data file (DIR/work/bed.data: type 1 mobile, type 2 the
 fixed base grains, tag = bed id + 1); the script writes the input script and runs
-liggghts-lbm in SEGMENTS of about checkpoint_wall_s wall seconds. Each segment ends with
+liggghts-lbm in SEGMENTS of checkpoint_every simulated seconds (a whole number of fluid
+steps; fixed in simulated time, so the results do not depend on the machine's speed or on
+where a run was interrupted: every segment, in an uninterrupted run too, starts from the
+restart files the previous one wrote). Each segment ends with
 write_restart (the fix writes the fluid state beside it), then DIR/checkpoint/state.json
 is written atomically: that is the commit point (a resumed run restarts from the last
 committed segment and drops the samples written after it, so it repeats the uninterrupted
@@ -40,6 +43,7 @@ import math
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -243,13 +247,20 @@ run {nsteps}
 """
 
 
+def _die_with_parent():
+    """In the liggghts-lbm child, before exec: the kernel kills it when the driver dies (a
+    killed driver must not leave an orphan writing into the run folder)."""
+    import ctypes
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)     # 1 = PR_SET_PDEATHSIG
+
+
 def run_segment(n0, nsteps, last):
     (work / f"in.seg{n0}").write_text(input_script(n0, nsteps, last))
     env = dict(os.environ, OMP_NUM_THREADS=str(P["threads"]))
     log = work / f"log.seg{n0}"
     with open(log, "w") as fh:
         p = subprocess.run([str(BIN), "-in", f"in.seg{n0}", "-log", "none", "-echo", "none"], cwd=work, env=env,
-                           stdout=fh, stderr=subprocess.STDOUT)
+                           stdout=fh, stderr=subprocess.STDOUT, preexec_fn=_die_with_parent)
     text = log.read_text(errors="replace")
     err = [l for l in text.splitlines() if l.startswith("ERROR")]
     if p.returncode != 0 or err:
@@ -280,7 +291,8 @@ print(f"avalanche: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grain
       f"{'resumed at step %d' % state['step'] if resume else 'from rest'}", flush=True)
 t_run0 = time.time()
 start_step = state["step"]
-seg_steps = max(1, min(n_end, 2000))       # first segment short: it measures the cost per step
+sub_steps = max(1, int(round(dx / P["lattice_velocity"] / dt)))   # DEM steps per fluid step (as the fix)
+seg_steps = sub_steps * max(1, int(round(P["checkpoint_every"] / (dt * sub_steps))))
 info = None
 while state["step"] < n_end:
     n0 = state["step"]
@@ -305,7 +317,6 @@ while state["step"] < n_end:
         for f in glob.glob(str(ckpt / "restart.*")) + glob.glob(str(ckpt / "fluid.*.lbm")):
             if int(re.search(r"\.(\d+)(\.lbm)?$", f).group(1)) < state["step"]:
                 os.unlink(f)
-    seg_steps = max(1, int(P["checkpoint_wall_s"] / max(wall / n, 1e-9)))
     done = state["step"] / n_end
     print(f"avalanche: t = {state['step'] * dt:.4f} / {P['t_end']} s ({100 * done:.1f} %), segment {wall:.0f} s wall, "
           f"max Mach {state['max_mach']:.3f}", flush=True)

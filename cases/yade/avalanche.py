@@ -12,9 +12,11 @@ and runs with LBMFluidEngine to t_end, writing the raw outputs of SPEC section 5
 
 Parameters: cases/yade/run_profiles/<profile>.yaml (paper = SPEC values; quick, smoke
 = documented scalings), overridden by --set key=value. Checkpoints (scene + fluid +
-samples so far) are written every checkpoint_wall_s wall seconds into DIR/checkpoint/,
-at an iteration where a fluid step starts, so a resumed run repeats the uninterrupted
-one. --resume refuses (exit 65, one line naming what differs) a checkpoint written for
+samples so far) are written every checkpoint_every simulated seconds into DIR/checkpoint/,
+at an iteration where a fluid step starts, and the run continues from what it wrote (the
+scene and the fluid reloaded, as a resumed process does: loading rebuilds the collider's
+lists, whose order sets the order in which contact forces are summed), so a resumed run is
+bitwise identical to the uninterrupted one at the same thread count. --resume refuses (exit 65, one line naming what differs) a checkpoint written for
 another bed, backend, theta or physics parameter (cases/yade/runident.py: t_end, intervals
 and threads may change). One process at a time writes DIR (a lock on DIR/.lock). Outputs are
 written atomically (temporary file + rename), run.json last: a folder without run.json
@@ -196,12 +198,12 @@ def write_parts():
 
 t_wall0 = time.time()
 wall_before = state["wall"]   # wall time of the run before this (resumed) process
-last_ckpt = time.time()
 last_progress = time.time()
 
 
 def checkpoint():
-    global last_ckpt
+    """Between two O.run calls, at an iteration that starts with a fluid step and before its
+    samples (the next O.run takes them, in this process or in a resumed one)."""
     old = (state.get("scene"), state.get("fluid"))
     write_parts()
     k = state["parts"]
@@ -214,7 +216,15 @@ def checkpoint():
     for f in old:
         if f:
             (ckpt / f).unlink(missing_ok=True)
-    last_ckpt = time.time()
+
+
+def reload():
+    """Continue from the checkpoint just written, exactly as a resumed process does."""
+    global fluid
+    O.load(str(ckpt / state["scene"]))
+    fluid = [e for e in O.engines if isinstance(e, LBMFluidEngine)][0]
+    fluid.loadFluid(str(ckpt / state["fluid"]))
+    fluid.threads = int(P["threads"])
 
 
 time_output = 0.0   # wall seconds spent sampling and writing checkpoints
@@ -234,10 +244,6 @@ def sampler():
     global last_progress, time_output
     it = O.iter
     now = time.time()
-    # checkpoint first (at the start of an iteration that begins with a fluid step): the
-    # resumed run then samples this iteration itself, exactly once
-    if it % sub == 0 and it > 0 and now - last_ckpt >= P["checkpoint_wall_s"] and it < n_end:
-        checkpoint()
     take_samples(it)
     time_output += time.time() - now
     if now - last_progress >= P["progress_wall_s"]:
@@ -314,8 +320,14 @@ def assemble_outputs():
         bedio.write_table(out / final, df)
 
 
+# DEM steps between checkpoints: a whole number of fluid steps, fixed in simulated time
+seg = sub * max(1, int(round(P["checkpoint_every"] / (O.dt * sub))))
 try:
-    O.run(max(0, n_end - O.iter), True)
+    while O.iter < n_end:
+        O.run(min(n_end, (O.iter // seg + 1) * seg) - O.iter, True)
+        if O.iter < n_end:
+            checkpoint()
+            reload()
 except RuntimeError as e:
     # the fluid aborted (Mach above mach_abort, a non-finite value) or another engine failed:
     # the samples taken so far become the outputs (to see what went wrong), run.json says

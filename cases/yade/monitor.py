@@ -6,7 +6,7 @@ the workflow's analysis uses) from what the run has written so far.
 A finished run (RUN_DIR/run.json with status done, any backend) is read from its raw outputs.
 A running or interrupted avalanche.py run is read from its checkpoint: checkpoint/run.json (the
 inputs, written when the run starts) and the sample parts of checkpoint/parts/, which are
-written at every checkpoint (every checkpoint_wall_s wall seconds), so the table ends at the
+written at every checkpoint (every checkpoint_every simulated seconds), so the table ends at the
 last checkpoint, not at the current time.
 
 Prints one line every --every simulated seconds (and the last sample): t [s], v_x^cm [m/s],
@@ -65,7 +65,7 @@ def read_progress(run_dir):
     grains = parts("grains")
     if grains is None or grains["t"].nunique() < 2:
         raise MonitorError(f"RUN_DIR {run}: fewer than 2 grain samples in checkpoint/parts/ "
-                           "(parts are written at the first checkpoint: wait for checkpoint_wall_s)")
+                           "(parts are written at the first checkpoint: wait for checkpoint_every of simulated time)")
     return meta, grains, parts("fluid"), "checkpoint"
 
 

@@ -44,7 +44,7 @@ def test_range_refuses_inf_in_a_profile_value(tmp_path, monkeypatch):
     from pathlib import Path
     src = Path(runparams.__file__).parent / "run_profiles" / "smoke.yaml"
     (tmp_path / "run_profiles").mkdir()
-    (tmp_path / "run_profiles" / "inf.yaml").write_text(src.read_text() + "\ncheckpoint_wall_s: .inf\n")
+    (tmp_path / "run_profiles" / "inf.yaml").write_text(src.read_text() + "\nkn: .inf\n")
     monkeypatch.setattr(runparams, "HERE", tmp_path)
-    with pytest.raises(Died, match=r"checkpoint_wall_s = inf must be in"):
+    with pytest.raises(Died, match=r"kn = inf must be in"):
         runparams.load("inf", [], die)

@@ -38,7 +38,10 @@ def run(bed, out, *extra, timeout=900):
 
 def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     a = tmp_path / "a"
-    p = run(bed, a, "--set", "t_end=0.006")
+    # segments of 1380 DEM steps (60 fluid steps), fixed in simulated time: 4 boundaries
+    # before t_end, each on an iteration that also takes a fluid sample (taken once, not lost)
+    ck = ["--set", "t_end=0.006", "--set", "checkpoint_every=0.00138", "--set", "sample_fluid=0.00138"]
+    p = run(bed, a, *ck)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     r = json.loads((a / "run.json").read_text())
     assert r["status"] == "done" and r["backend"] == "liggghts" and r["derived"]["d_over_dx"] == pytest.approx(10)
@@ -56,12 +59,13 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     ln = np.sqrt(c.lx**2 + c.ly**2 + c.lz**2)
     assert ln.max() < 1.1 * 6.9e-4 and np.allclose(c.nx, c.lx / ln)
     f = pd.read_parquet(a / "fluid_profiles.parquet")
-    assert f.t.nunique() == 7 and list(f.columns) == ["t", "z", "p_f", "ux", "uy", "uz", "solid_fraction"]
+    assert sorted(f.t.unique()) == pytest.approx([0.00138 * k for k in range(5)], abs=1e-9)
+    assert list(f.columns) == ["t", "z", "p_f", "ux", "uy", "uz", "solid_fraction"]
 
-    # the same run, killed after its first committed segment (segments of ~1 wall s), resumed
+    # the same run, killed after its first committed segment, resumed
     b = tmp_path / "b"
     cmd = [sys.executable, str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out", str(b),
-           "--set", "t_end=0.006", "--set", "checkpoint_wall_s=1"]
+           *ck]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     for _ in range(1200):
         if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
@@ -75,27 +79,20 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     assert not (b / "run.json").exists()
     # the checkpoint of another run (here: another friction coefficient) is refused with one
     # line and exit status 65 (cases/yade/runident.py), and left as it was
-    p = run(bed, b, "--set", "t_end=0.006", "--resume", "--set", "mu_s=0.3")
+    p = run(bed, b, *ck, "--resume", "--set", "mu_s=0.3")
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
     assert p.returncode == 65 and len(errs) == 1 and "mu_s" in errs[0], p.stderr[-2000:]
     assert json.loads((b / "checkpoint" / "state.json").read_text()) == state
-    p = run(bed, b, "--set", "t_end=0.006", "--resume")
+    p = run(bed, b, *ck, "--resume")
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     rb = json.loads((b / "run.json").read_text())
     assert rb["resumed"] is True and rb["segments"] >= 2
-    # Same rows, same order, same sample times; values to round-off. The fix's own state
-    # restarts bit for bit (tests/plugins/test_liggghts_restart.py), but a segment rebuilds
-    # the neighbour lists after read_restart, so contact forces are summed in another order.
-    # Measured (smoke law, 6 ms, 3 segments): positions 1e-14 m, velocities 2e-9 m/s,
-    # angular velocities 8e-6 rad/s (= the velocity difference / r), p_f 1e-7 Pa, contact
-    # forces 2e-10 N. Any real error (a fluid step out of phase, a lost held force or
-    # velocity sum) changes velocities by > 1e-5 m/s; the tolerances are 1e-7 m/s and the
-    # same / r for angular velocities.
-    tol = {"x": 1e-12, "y": 1e-12, "z": 1e-12, "lx": 1e-12, "ly": 1e-12, "lz": 1e-12,
-           "vx": 1e-7, "vy": 1e-7, "vz": 1e-7, "wx": 3e-4, "wy": 3e-4, "wz": 3e-4,
-           "fn": 1e-8, "ftx": 1e-8, "fty": 1e-8, "ftz": 1e-8, "nx": 1e-9, "ny": 1e-9, "nz": 1e-9,
-           "p_f": 1e-6, "ux": 1e-8, "uy": 1e-8, "uz": 1e-8}
-    print("resume differences:", raw_differences(a, b, tol, check=True))
+    # Bitwise identical: every column of every table. Every segment, in the uninterrupted run
+    # too, starts from the restart files the previous one wrote, and the segments are fixed in
+    # simulated time (before, their length followed the wall clock: contact forces were summed
+    # in another order after each read_restart, wherever the segments fell).
+    raw_differences(a, b, {})
+
 
 
 @pytest.mark.parametrize("extra, message", [
@@ -124,3 +121,35 @@ def test_fluid_abort_marks_the_run_failed(bed, tmp_path):  # noqa: F811
     import json
     r = json.loads((out / "run.json").read_text())
     assert r["status"] == "failed" and "Mach" in r["error"]
+
+
+def _children(pid):
+    out = subprocess.run(["ps", "-o", "pid=,ppid=,comm=", "-e"], capture_output=True, text=True).stdout
+    return [l.split() for l in out.splitlines() if "liggghts-lbm" in l]
+
+
+def test_no_orphan_when_the_driver_is_killed(bed, tmp_path):  # noqa: F811
+    # SIGKILL to the driver alone (not its process group): its liggghts-lbm child must not run
+    # on as an orphan writing into the run folder (PR_SET_PDEATHSIG)
+    out = tmp_path / "run"
+    cmd = [sys.executable, str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out", str(out),
+           "--set", "t_end=1.0"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    child = None
+    for _ in range(1200):
+        kids = [k for k in _children(proc.pid) if k[1] == str(proc.pid)]
+        if kids or proc.poll() is not None:
+            child = kids[0][0] if kids else None
+            break
+        time.sleep(0.05)
+    assert child is not None, "liggghts-lbm never started"
+    proc.kill()
+    proc.wait()
+    for _ in range(100):
+        if not any(k[0] == child for k in _children(proc.pid)):
+            break
+        time.sleep(0.05)
+    alive = any(k[0] == child for k in _children(proc.pid))
+    if alive:
+        os.killpg(proc.pid, signal.SIGKILL)
+    assert not alive, f"liggghts-lbm {child} survived its driver"

@@ -57,7 +57,12 @@ def run(bed, out, *extra, timeout=900):
 
 def test_raw_outputs_and_restart(bed, tmp_path):
     a = tmp_path / "a"
-    p = run(bed, a, "--set", "t_end=0.006")
+    # checkpoints every 1380 DEM steps (60 fluid steps): 8 of them before t_end, each on an
+    # iteration that also takes a fluid sample (the sample must be taken once, not lost);
+    # 12 ms: without the reload at each checkpoint the resumed run differs by then (6 ms did
+    # not show it: contacts are then summed in the same order by chance)
+    ck = ["--set", "t_end=0.012", "--set", "checkpoint_every=0.00138", "--set", "sample_fluid=0.00138"]
+    p = run(bed, a, *ck)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     r = json.loads((a / "run.json").read_text())
     assert r["status"] == "done" and r["derived"]["d_over_dx"] == pytest.approx(10)
@@ -65,17 +70,18 @@ def test_raw_outputs_and_restart(bed, tmp_path):
         assert k in r
     g = pd.read_parquet(a / "grains.parquet")
     assert list(g.columns) == ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
-    assert sorted(g.t.unique()) == pytest.approx([0, 0.001, 0.002, 0.003, 0.004, 0.005, 0.006], abs=1e-9)
+    assert sorted(g.t.unique()) == pytest.approx([0.001 * k for k in range(13)], abs=1e-9)
     c = pd.read_parquet(a / "contacts.parquet")
     assert len(c) > 0 and (c.fn > 0).mean() > 0.5
     f = pd.read_parquet(a / "fluid_profiles.parquet")
-    assert f.t.nunique() == 7 and {"z", "p_f", "ux", "uy", "uz", "solid_fraction"} <= set(f.columns)
+    assert sorted(f.t.unique()) == pytest.approx([0.00138 * k for k in range(9)], abs=1e-9)
+    assert {"z", "p_f", "ux", "uy", "uz", "solid_fraction"} <= set(f.columns)
 
     # the same run, killed as soon as its first checkpoint is committed (state.json is written
     # last, atomically; checkpoints every wall second), then resumed
     b = tmp_path / "b"
     cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
-           str(b), "--set", "t_end=0.006", "--set", "checkpoint_wall_s=1"]
+           str(b), *ck]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     for _ in range(600):
         if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
@@ -84,13 +90,13 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     state = json.loads((b / "checkpoint" / "state.json").read_text())
-    assert (b / "checkpoint" / state["scene"]).exists() and 0 < state["t"] < 0.006, "no checkpoint before the kill"
+    assert (b / "checkpoint" / state["scene"]).exists() and 0 < state["t"] < 0.012, "no checkpoint before the kill"
     assert not (b / "run.json").exists()
     # a checkpoint is resumed only by the run that wrote it (cases/yade/runident.py): another
     # physics parameter, or another theta, is refused with one line and exit status 65 (the
     # workflow then starts from the bed); the checkpoint is left as it was
     for extra, name in ((["--set", "eta=0.03"], "eta"), (["--theta", "27"], "theta_deg")):
-        p = run(bed, b, "--set", "t_end=0.006", "--resume", *extra)
+        p = run(bed, b, *ck, "--resume", *extra)
         errs = [l for l in p.stderr.splitlines() if "error:" in l]
         assert p.returncode == 65 and len(errs) == 1 and "belongs to another run" in errs[0] and name in errs[0], \
             p.stderr[-2000:]
@@ -98,7 +104,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     # one writer per run folder: while a run holds its folder, a second writer fails at once (and
     # writes nothing); the lock of a killed writer is released by the kernel with its process
     c = tmp_path / "c"
-    cmd_c = [x if x != str(b) else str(c) for x in cmd[:-4]] + ["--set", "t_end=1.0"]
+    cmd_c = [x if x != str(b) else str(c) for x in cmd[:-len(ck)]] + ["--set", "t_end=1.0"]
     proc = subprocess.Popen(cmd_c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     for _ in range(1200):
         if (c / ".lock").exists() and (c / ".lock").read_text().strip() == str(proc.pid) or proc.poll() is not None:
@@ -108,23 +114,20 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     assert p2.returncode == 2 and "another process" in p2.stderr and f"pid {proc.pid}" in p2.stderr, p2.stderr[-1000:]
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    p = run(bed, b, "--set", "t_end=0.006", "--resume")
+    p = run(bed, b, *ck, "--resume")
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     rb = json.loads((b / "run.json").read_text())
     assert rb["resumed"] is True
     # the cost split counts this process only (the engine's timers are saved with the scene)
     ws = rb["wall_split_s"]
     assert 0 <= ws["fluid"] <= ws["total"] and ws["dem"] >= 0, ws
-    # Same rows, same order, same sample times. Values: positions agree to round-off
-    # (measured 6e-17 m); velocities to ~2e-9 m/s, fluid pressure to 5e-11 Pa (1e-11
-    # relative). After O.load the collider rebuilds its lists and interactions are visited
-    # in another order, so contact forces are summed in another order. Any real error
-    # (a fluid step out of phase, a lost held force) changes velocities by > 1e-5 m/s.
-    tol = {"x": 1e-12, "y": 1e-12, "z": 1e-12, "lx": 1e-12, "ly": 1e-12, "lz": 1e-12,
-           "vx": 1e-7, "vy": 1e-7, "vz": 1e-7, "wx": 1e-6, "wy": 1e-6, "wz": 1e-6,
-           "fn": 1e-8, "ftx": 1e-8, "fty": 1e-8, "ftz": 1e-8, "nx": 1e-9, "ny": 1e-9, "nz": 1e-9,
-           "p_f": 1e-8, "ux": 1e-10, "uy": 1e-10, "uz": 1e-10}
-    print("resume differences:", raw_differences(a, b, tol, check=True))
+    # Bitwise identical: every column of every table (raw_differences with no tolerance
+    # compares all values exactly). The uninterrupted run reloads each checkpoint it writes,
+    # as the resumed process does: before that, loading rebuilt the collider's lists in
+    # another order, contact forces were summed in another order and the runs drifted apart
+    # chaotically (7e-14 at the first sample, 10 % of the velocities later).
+    raw_differences(a, b, {})
+
 
 
 @pytest.mark.parametrize("extra, message", [

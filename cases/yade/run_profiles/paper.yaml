@@ -21,6 +21,6 @@ t_end: 1.5               # [s]
 sample_grains: 1.0e-3    # [s]
 sample_fluid: 1.0e-3     # [s]
 sample_contacts: 1.0e-2  # [s]
-checkpoint_wall_s: 1800  # wall seconds between checkpoints
+checkpoint_every: 0.02    # [s] simulated time between checkpoints (the run reloads each one: exact resume)
 progress_wall_s: 30      # wall seconds between progress lines
 threads: 1               # OpenMP threads of the fluid (YADE: LBMFluidEngine.threads; its DEM runs with yade -j, default 1; LIGGGHTS: the whole process)

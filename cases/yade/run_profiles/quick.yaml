@@ -26,6 +26,6 @@ t_end: 0.3
 sample_grains: 2.0e-3
 sample_fluid: 2.0e-3
 sample_contacts: 2.0e-2
-checkpoint_wall_s: 600
+checkpoint_every: 0.01    # [s] simulated time between checkpoints
 progress_wall_s: 15
 threads: 1

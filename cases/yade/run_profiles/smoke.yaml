@@ -26,6 +26,6 @@ t_end: 0.1               # long enough for the dense bed's dilatant suction (p_f
 sample_grains: 1.0e-3
 sample_fluid: 1.0e-3
 sample_contacts: 5.0e-3
-checkpoint_wall_s: 60
+checkpoint_every: 0.02    # [s] simulated time between checkpoints
 progress_wall_s: 10
 threads: 1
