@@ -86,15 +86,48 @@ resume = args.resume and (ckpt / "state.json").exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
+ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop", "LBMFluidEngine",
+           "NewtonIntegrator"]
+FUNCTORS = (["Bo1_Sphere_Aabb"], ["Ig2_Sphere_Sphere_ScGeom"], ["Ip2_ViscElMat_ViscElMat_ViscElPhys"],
+            ["Law2_ScGeom_ViscElPhys_Basic"])
+
+
+def load_checked(scene_file, fluid_file, refuse):
+    """O.load a checkpointed scene and its fluid state, refuse(one line) on a file that cannot
+    be read or a scene whose engines are not exactly those this script builds: a checkpoint is
+    data, and a planted PyRunner command (or any other engine) would run as code."""
+    global fluid
+    try:
+        O.load(str(scene_file))
+    except Exception as e:  # noqa: BLE001  (boost archive / gzip errors arrive as RuntimeError or others)
+        refuse(f"{scene_file.name}: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
+    names = [type(e).__name__ for e in O.engines]
+    if names != ENGINES or O.engines[0].command != "sampler()" or O.engines[0].iterPeriod != 1:
+        refuse(f"{scene_file.name} holds engines {names} (PyRunner command "
+               f"{getattr(O.engines[0], 'command', None)!r}), not the ones this script builds")
+    col, loop = O.engines[2], O.engines[3]
+    got = ([type(f).__name__ for f in col.boundDispatcher.functors], [type(f).__name__ for f in loop.geomDispatcher.functors],
+           [type(f).__name__ for f in loop.physDispatcher.functors], [type(f).__name__ for f in loop.lawDispatcher.functors])
+    if got != FUNCTORS:
+        refuse(f"{scene_file.name} holds functors {got}, not the ones this script builds")
+    fluid = O.engines[4]
+    try:
+        fluid.loadFluid(str(fluid_file))
+    except Exception as e:  # noqa: BLE001
+        refuse(f"{fluid_file.name}: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
+
+
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
-    state = json.loads((ckpt / "state.json").read_text())
+    try:
+        state = json.loads((ckpt / "state.json").read_text())
+        scene_file, fluid_file, n_parts = ckpt / state["scene"], ckpt / state["fluid"], int(state["parts"])
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        runident.unreadable_checkpoint("avalanche.py", ckpt, f"state.json: {e}")
+    load_checked(scene_file, fluid_file, lambda what: runident.unreadable_checkpoint("avalanche.py", ckpt, what))
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
-        if int(part.name.split(".")[1]) >= state["parts"]:
+        if int(part.name.split(".")[1]) >= n_parts:
             part.unlink()
-    O.load(str(ckpt / state["scene"]))
-    fluid = [e for e in O.engines if isinstance(e, LBMFluidEngine)][0]
-    fluid.loadFluid(str(ckpt / state["fluid"]))
 else:
     demscene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
     # at rest under the run's contact law and buoyant weight before t = 0 (demscene.relax)
@@ -220,10 +253,7 @@ def checkpoint():
 
 def reload():
     """Continue from the checkpoint just written, exactly as a resumed process does."""
-    global fluid
-    O.load(str(ckpt / state["scene"]))
-    fluid = [e for e in O.engines if isinstance(e, LBMFluidEngine)][0]
-    fluid.loadFluid(str(ckpt / state["fluid"]))
+    load_checked(ckpt / state["scene"], ckpt / state["fluid"], die)
     fluid.threads = int(P["threads"])
 
 

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
-           "refuse_mismatch", "clear_stale_outputs", "lock_folder", "open_run_folder"]
+           "refuse_mismatch", "unreadable_checkpoint", "clear_stale_outputs", "lock_folder", "open_run_folder"]
 
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
 RAW_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
@@ -80,6 +80,15 @@ def differences(ckpt: Path, ident: dict) -> list[str]:
     return out
 
 
+def unreadable_checkpoint(prog: str, ckpt: Path, what: str) -> None:
+    """A checkpoint that cannot be resumed (truncated, damaged, or holding engines the driver
+    did not write): one line, exit CHECKPOINT_MISMATCH (the workflow then starts from the bed)."""
+    import sys
+    print(f"{prog}: error: --resume: the checkpoint in {ckpt} cannot be resumed: {what}; "
+          f"start from the bed (without --resume)", file=sys.stderr)
+    sys.exit(CHECKPOINT_MISMATCH)
+
+
 def refuse_mismatch(prog: str, ckpt: Path, diffs: list[str]) -> None:
     """One line naming what differs, exit CHECKPOINT_MISMATCH."""
     import sys
@@ -101,8 +110,13 @@ _held = []   # the open lock files of this process (kept open: closing releases 
 
 def lock_folder(out: Path, die) -> None:
     """Take the one-writer lock of run folder `out` (created if missing) or die(one line)."""
-    out.mkdir(parents=True, exist_ok=True)
-    fh = open(out / ".lock", "a+")
+    if out.exists() and not out.is_dir():
+        die(f"--out {out} exists and is not a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fh = open(out / ".lock", "a+")
+    except OSError as e:
+        die(f"--out {out}: cannot write the run folder ({e.strerror})")
     try:
         fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:

@@ -197,3 +197,53 @@ def test_fluid_abort_marks_the_run_failed(bed, tmp_path):
     r = json.loads((out / "run.json").read_text())
     assert r["status"] == "failed" and "Mach" in r["error"] and 0 < r["t_end"] < 0.05
     assert (out / "grains.parquet").exists()
+
+
+def test_damaged_or_planted_checkpoint_refused(bed, tmp_path):
+    # a finished run keeps its last checkpoint (at 1380 steps); each damage below must give one
+    # line and exit status 65 (the workflow then starts from the bed), and run nothing
+    out = tmp_path / "run"
+    ck = ["--set", "checkpoint_every=0.00138"]
+    p = run(bed, out, "--set", "t_end=0.002", *ck)
+    assert p.returncode == 0, p.stderr[-2000:]
+    ckpt = out / "checkpoint"
+    state = json.loads((ckpt / "state.json").read_text())
+    scene = ckpt / state["scene"]
+    good = scene.read_bytes()
+
+    def refused(why):
+        p = run(bed, out, "--set", "t_end=0.004", *ck, "--resume")
+        errs = [l for l in p.stderr.splitlines() if "error:" in l]
+        assert p.returncode == 65 and len(errs) == 1 and "cannot be resumed" in errs[0] and why in errs[0], \
+            p.stderr[-2000:]
+        assert "Traceback" not in p.stderr
+
+    scene.write_bytes(good[: len(good) // 2])                   # truncated scene
+    refused(state["scene"])
+    (ckpt / "state.json").write_text("{not json")                # damaged commit record
+    refused("state.json")
+    (ckpt / "state.json").write_text(json.dumps(state))
+    # a planted engine command: the scene is data, its PyRunner must be the script's own
+    scene.write_bytes(good)
+    plant = tmp_path / "plant.py"
+    marker = tmp_path / "PWNED"
+    command = f"open({str(marker)!r}, 'w').close(); sampler()"
+    plant.write_text(f"from yade import O\nO.load({str(scene)!r})\nO.engines[0].command = {command!r}\n"
+                     f"O.save({str(scene)!r})\n")
+    q = subprocess.run(["yade", "-n", "-x", str(plant)], capture_output=True, text=True, timeout=300)
+    assert q.returncode == 0, q.stderr[-2000:]
+    refused("not the ones this script builds")
+    assert not marker.exists()
+    # the intact checkpoint still resumes
+    scene.write_bytes(good)
+    p = run(bed, out, "--set", "t_end=0.004", *ck, "--resume")
+    assert p.returncode == 0 and json.loads((out / "run.json").read_text())["resumed"] is True, p.stderr[-2000:]
+
+
+def test_out_that_is_a_file_refused(bed, tmp_path):
+    f = tmp_path / "afile"
+    f.write_text("keep me")
+    p = run(bed, f, "--set", "t_end=0.002")
+    errs = [l for l in p.stderr.splitlines() if "error:" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "exists and is not a folder" in errs[0], p.stderr[-1500:]
+    assert "Traceback" not in p.stderr and f.read_text() == "keep me"
