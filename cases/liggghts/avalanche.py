@@ -128,9 +128,17 @@ if not resume:
     runident.write_identity(ckpt, ident)
 ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
-state = json.loads((ckpt / "state.json").read_text()) if resume else {"step": 0, "wall": 0.0, "segments": 0,
-                                                                         "time_fluid": 0.0, "time_coupling": 0.0,
-                                                                         "time_output": 0.0, "max_mach": 0.0}
+state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
+         "max_mach": 0.0}
+if resume:
+    try:
+        state = json.loads((ckpt / "state.json").read_text())
+        if not (isinstance(state, dict) and isinstance(state.get("step"), int) and state["step"] >= 0):
+            raise ValueError("no whole step count")
+        if state["step"] > 0 and not (ckpt / f"restart.{state['step']}").exists():
+            raise ValueError(f"restart.{state['step']} is missing")
+    except (OSError, ValueError) as e:
+        runident.unreadable_checkpoint("avalanche.py", ckpt, f"state.json: {e}")
 
 
 def sample_step(path):

@@ -310,6 +310,29 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
     return n_end, w
 
 
+CODE_DIRECTIVES = re.compile(rb"#codeStream|#calc|#includeFunc|\bcoded[A-Za-z]*\b|\bsystemCall\b|\bdynamicCode\b|"
+                             rb"\blibs\b|#include")
+
+
+def check_case_is_data(case):
+    """On --resume, after the driver has rewritten its own files (Allrun, scripts, system/ and
+    constant/ dictionaries): the files left from the earlier process (time folders, mesh,
+    clouds) must be data. OpenFOAM compiles and runs #codeStream / #calc / coded boundary
+    conditions and function objects and loads `libs`; the project's templates use none of
+    them, so any such directive was planted: refused with one line, exit 65."""
+    for f in sorted(case.rglob("*")):
+        if not f.is_file() or f.suffix in (".py", ".csv") or f.name in ("Allrun", "Allclean") \
+                or f.name.startswith("log."):
+            continue
+        with open(f, "rb") as fh:
+            head = fh.read(64 << 20)
+        m = CODE_DIRECTIVES.search(head)
+        if m:
+            import runident
+            runident.unreadable_checkpoint("avalanche.py", case, f"{f.relative_to(case)} holds the code directive "
+                                           f"{m.group(0).decode(errors='replace')!r} (a run folder is data)")
+
+
 # ---------------------------------------------------------------- conversion
 def time_dirs(case):
     out = []
@@ -449,6 +472,8 @@ def main(argv=None):
         runident.clear_stale_outputs(out)
         runident.write_identity(case, ident)
     n_end, w = write_case(case, P, grains, meta, mesh, theta, cp, dt)
+    if resume:
+        check_case_is_data(case)
     print(f"avalanche.py: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains, tile {P['tile']}), "
           f"theta = {args.theta} deg, profile {args.profile}, mesh {mesh['nx']}x{mesh['ny']}x{mesh['nz']}, "
           f"{n_end} steps of {dt} s, kappa {kappa:.3g}, {'resuming' if resume else 'from rest'}", flush=True)
