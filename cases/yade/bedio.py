@@ -167,6 +167,18 @@ def check_bed(grains, meta):
         raise ValueError(f"bed: a mobile grain lies wholly below z_base = {meta['z_base']} (fell through the base)")
 
 
+def check_nu_0(grains, meta, tol=1e-6):
+    """The json's nu_0 must be the packing fraction of its own grains (bed_packing_fraction,
+    to `tol`): a json copied from another bed, or cell sizes L_x, L_y, H_s that are not the
+    grains' (a cell twice too wide holds the grains in half of it), give another value.
+    Raises ValueError naming both numbers."""
+    nu = bed_packing_fraction(grains, meta)
+    if not abs(nu - float(meta["nu_0"])) <= tol:
+        raise ValueError(f"bed: json nu_0 = {float(meta['nu_0']):.6f} but its grains fill {nu:.6f} of the slab "
+                         f"L_x x L_y x H_s = {meta['L_x']:.4g} x {meta['L_y']:.4g} x {meta['H_s']:.4g} m "
+                         f"(the json does not describe these grains)")
+
+
 def write_bed(folder, stem, grains, meta):
     """Write `<folder>/<stem>.parquet` and `<folder>/<stem>.json` atomically (the table
     first, the json last: a json is present only if its table is complete)."""

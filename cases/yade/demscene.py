@@ -14,7 +14,8 @@ import bedio
 
 def load_bed(path, die):
     """(grains, meta) of a bed file, checked: exists, readable, 0 < nu_0 <= 0.7405, no
-    grain overlapping the base by more than a radius."""
+    grain overlapping the base or another grain by more than a radius, nu_0 that of the
+    grains (bedio.check_nu_0)."""
     if not (Path(path).exists() or Path(str(Path(path).with_suffix("")) + ".json").exists()):
         die(f"--bed: no such bed file '{path}' (prepare it with cases/yade/prepare.py)")
     try:
@@ -24,6 +25,10 @@ def load_bed(path, die):
     if not 0 < meta["nu_0"] <= 0.7405:
         die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
     check_overlaps(bed, meta, die)
+    try:
+        bedio.check_nu_0(bed, meta)
+    except ValueError as e:
+        die(f"--bed '{path}': {e}")
     return bed, meta
 
 

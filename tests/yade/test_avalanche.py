@@ -247,3 +247,19 @@ def test_out_that_is_a_file_refused(bed, tmp_path):
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
     assert p.returncode == 2 and len(errs) == 1 and "exists and is not a folder" in errs[0], p.stderr[-1500:]
     assert "Traceback" not in p.stderr and f.read_text() == "keep me"
+
+
+def test_bed_json_that_is_not_its_grains_refused(bed, tmp_path):
+    # a json claiming a cell twice as wide (its grains then fill a quarter of it), or the nu_0
+    # of another bed: the run would describe a bed that is not the one simulated
+    import sys
+    sys.path.insert(0, str(REPO / "cases" / "yade"))
+    import bedio
+    g, meta = bedio.read_bed(bed)
+    for change in ({"nu_0": meta["nu_0"] + 0.01}, {"L_x": 2 * meta["L_x"], "L_y": 2 * meta["L_y"]}):
+        bedio.write_bed(tmp_path, "lie", g, {**meta, **change})
+        out = tmp_path / "run"
+        p = run(tmp_path / "lie.parquet", out, "--set", "t_end=0.002")
+        errs = [l for l in p.stderr.splitlines() if "error:" in l]
+        assert p.returncode == 2 and len(errs) == 1 and "does not describe these grains" in errs[0], p.stderr[-1500:]
+        assert not out.exists()
