@@ -368,6 +368,12 @@ except RuntimeError as e:
                                         "wall_time_s": wall_before + time.time() - t_run0, "resumed": bool(resume)})
     print(f"avalanche.py: error: the run failed at t = {O.time:.6g} s: {reason}", file=sys.stderr)
     sys.exit(1)
+except OSError as e:
+    # a checkpoint or sample part could not be written (disk full, folder removed): the last
+    # committed checkpoint stays valid (state.json is written last, atomically); --resume goes on
+    print(f"avalanche.py: error: cannot write in {out} at t = {O.time:.6g} s ({e.strerror}: {e.filename}); "
+          f"the last checkpoint is intact, rerun with --resume", file=sys.stderr)
+    sys.exit(1)
 wall_run = time.time() - t_run0
 time_fluid, time_coupling = fluid.timeFluid - fluid0, fluid.timeCoupling - coupling0
 
