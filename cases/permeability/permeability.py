@@ -57,7 +57,8 @@ import packing
 
 PROG = "permeability.py"
 COLUMNS = ["phi", "seed", "N", "L", "d_mean", "d_sauter", "d_over_dx", "n_cells", "scheme", "eta", "c", "tau",
-           "g", "U_s", "k", "k_vdH", "k_ratio", "F", "F_vdH", "force_balance", "Re", "max_mach", "steps", "wall_s"]
+           "g", "U_s", "k", "k_vdH", "k_ratio", "F", "F_vdH", "force_balance", "Re", "max_mach", "steps", "wall_s",
+           "radius_shift_dx"]
 
 
 def fail(msg):
@@ -91,8 +92,10 @@ def lattice(L, d_mean, d_over_dx, c, eta, rho):
 
 
 def permeability(centres, radii, L, d_mean, d_over_dx, scheme, eta, c, rho=1000.0, Re=0.01, rtol=1e-6,
-                 max_steps=400000):
-    """Steady body-force-driven flow through the fixed packing; returns a dict (SI)."""
+                 max_steps=400000, radius_shift_dx=0.0):
+    """Steady body-force-driven flow through the fixed packing; returns a dict (SI).
+    radius_shift_dx: the fluid sees spheres of radius r + shift dx (a hydrodynamic radius;
+    the solid fraction phi and the reference stay those of the true radii)."""
     import lbmcore
     n, dx, dt, tau = lattice(L, d_mean, d_over_dx, c, eta, rho)
     phi = float(4.0 / 3.0 * np.pi * (radii ** 3).sum() / L ** 3)
@@ -106,7 +109,8 @@ def permeability(centres, radii, L, d_mean, d_over_dx, scheme, eta, c, rho=1000.
     p.interpolated_bb = scheme == "bfl"
     p.body_accel = [g, 0.0, 0.0]
     f = lbmcore.Fluid(p)
-    f.set_spheres(np.asarray(centres, float), np.asarray(radii, float), fixed=np.ones(len(radii), np.uint8))
+    f.set_spheres(np.asarray(centres, float), np.asarray(radii, float) + radius_shift_dx * dx,
+                  fixed=np.ones(len(radii), np.uint8))
     f.step(1)                                     # the sphere nodes are flagged in the first step
     fluid = f.solid_field() == 0
     n_all = fluid.size
@@ -143,7 +147,8 @@ def permeability(centres, radii, L, d_mean, d_over_dx, scheme, eta, c, rho=1000.
     return dict(phi=phi, N=len(radii), L=L, d_mean=d_mean, d_sauter=d_s, d_over_dx=d_mean / dx, n_cells=n,
                 scheme=scheme, eta=eta, c=c, tau=tau, g=g, U_s=u, k=k, k_vdH=k_ref, k_ratio=k / k_ref,
                 F=F_meas, F_vdH=F_van_der_hoef(phi), force_balance=force / body, Re=rho * u * d_mean / eta,
-                max_mach=float(f.max_mach_seen()), steps=int(f.time_step_count()), wall_s=time.time() - t0)
+                max_mach=float(f.max_mach_seen()), steps=int(f.time_step_count()), wall_s=time.time() - t0,
+                radius_shift_dx=radius_shift_dx)
 
 
 def code_version():
@@ -171,6 +176,8 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=1, help="packing seed, >= 0")
     ap.add_argument("--re", type=float, default=0.01, help="target Reynolds number rho U_s d / eta, 1e-4 .. 0.1")
     ap.add_argument("--rtol", type=float, default=1e-6, help="steadiness: relative change of U_s per pore time, 1e-9 .. 1e-3")
+    ap.add_argument("--radius-shift", type=float, nargs="+", default=[0.0],
+                    help="the fluid sees radius r + SHIFT dx (hydrodynamic radius), -0.5 .. 0.5")
     a = ap.parse_args(argv)
     checks = [("--phi", a.phi, lambda v: 0.05 <= v <= 0.64, "0.05 .. 0.64"),
               ("--d-over-dx", a.d_over_dx, lambda v: 4 <= v <= 40, "4 .. 40"),
@@ -182,7 +189,8 @@ def main(argv=None):
               ("--box", [a.box], lambda v: 2 <= v <= 12, "2 .. 12"),
               ("--seed", [a.seed], lambda v: v >= 0, ">= 0"),
               ("--re", [a.re], lambda v: 1e-4 <= v <= 0.1, "1e-4 .. 0.1"),
-              ("--rtol", [a.rtol], lambda v: 1e-9 <= v <= 1e-3, "1e-9 .. 1e-3")]
+              ("--rtol", [a.rtol], lambda v: 1e-9 <= v <= 1e-3, "1e-9 .. 1e-3"),
+              ("--radius-shift", a.radius_shift, lambda v: -0.5 <= v <= 0.5, "-0.5 .. 0.5 (in dx)")]
     for name, vals, ok, allowed in checks:
         for v in vals:
             if not ok(v):
@@ -199,6 +207,8 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     csv = os.path.join(a.out, "permeability.csv")
     done = pd.read_csv(csv) if os.path.exists(csv) else pd.DataFrame(columns=COLUMNS)
+    if "radius_shift_dx" not in done.columns:       # a table of an older version: no shift
+        done["radius_shift_dx"] = 0.0
     meta = dict(program=PROG, code_version=code_version(), d_mean=a.d_mean, d_ratio=a.d_ratio, box_d=a.box,
                 seed=a.seed, rho=a.rho, Re_target=a.re, rtol=a.rtol, collision="TRT", magic=3.0 / 16.0,
                 reference="van der Hoef, Beetstra & Kuipers, J. Fluid Mech. 528, 233 (2005)")
@@ -207,18 +217,20 @@ def main(argv=None):
         json.dump(meta, fh, indent=1)
     os.replace(tmp, os.path.join(a.out, "run.json"))
     packs = {}
-    for phi, dd, scheme, eta, c in itertools.product(a.phi, a.d_over_dx, a.scheme, a.eta, a.lattice_velocity):
+    for phi, dd, scheme, eta, c, shift in itertools.product(a.phi, a.d_over_dx, a.scheme, a.eta, a.lattice_velocity,
+                                                           a.radius_shift):
         if phi not in packs:
             packs[phi] = packing.periodic_packing(phi, L_d=a.box, d_mean=a.d_mean, d_ratio=a.d_ratio, seed=a.seed)
         x, r, L = packs[phi]
         n = lattice(L, a.d_mean, dd, c, eta, a.rho)[0]
         key = (done["seed"] == a.seed) & (np.isclose(done["phi"], phi, atol=5e-4)) & (done["n_cells"] == n) \
-            & (done["scheme"] == scheme) & np.isclose(done["eta"], eta) & np.isclose(done["c"], c)
+            & (done["scheme"] == scheme) & np.isclose(done["eta"], eta) & np.isclose(done["c"], c) \
+            & np.isclose(done["radius_shift_dx"].astype(float), shift)
         if len(done) and key.any():
             continue
-        row = permeability(x, r, L, a.d_mean, dd, scheme, eta, c, rho=a.rho, Re=a.re, rtol=a.rtol)
+        row = permeability(x, r, L, a.d_mean, dd, scheme, eta, c, rho=a.rho, Re=a.re, rtol=a.rtol, radius_shift_dx=shift)
         row["seed"] = a.seed
-        print(f"phi {row['phi']:.3f} d/dx {row['d_over_dx']:5.2f} {scheme:7s} tau {row['tau']:.4f}: "
+        print(f"phi {row['phi']:.3f} d/dx {row['d_over_dx']:5.2f} {scheme:7s} tau {row['tau']:.4f} shift {shift:+.2f}: "
               f"k/k_vdH {row['k_ratio']:.4f}  F {row['F']:.2f} (vdH {row['F_vdH']:.2f})  "
               f"{row['steps']} steps {row['wall_s']:.0f} s", flush=True)
         done = pd.concat([done, pd.DataFrame([row])[COLUMNS]], ignore_index=True) if len(done) else pd.DataFrame([row])[COLUMNS]
