@@ -25,7 +25,8 @@ import shlex
 import subprocess
 import sys
 
-RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
+from wfutil import RUN_FILES  # noqa: E402  (this folder: the workflow's one list of a run's raw files)
+
 CHECKPOINT_MISMATCH = 65     # cases/yade/runident.py: the checkpoint belongs to another run
 
 

@@ -10,15 +10,12 @@ import math
 import os
 
 __all__ = [
-    "KNOWN_BACKENDS", "IMPLEMENTED_BACKENDS", "ConfigError", "validate_config",
+    "KNOWN_BACKENDS", "ConfigError", "validate_config",
     "check_config", "nu_tag", "theta_tag", "grid", "thetas", "ref_backend",
     "FIGURES", "figure_list", "figure_runs", "run_dir", "bed_file", "RUN_FILES",
 ]
 
-KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")
-# Backends whose avalanche run script exists (cases/<backend>/avalanche.py). A known
-# but unimplemented backend in `backends:` is a config error (see workflow/README.md).
-IMPLEMENTED_BACKENDS = ("yade", "liggghts", "openfoam")
+KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")   # each has cases/<backend>/avalanche.py
 # Files a run writes (SPEC 5); run.json is written last (status done).
 RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 
@@ -80,11 +77,6 @@ def validate_config(config: dict, schema_file: str) -> None:
 def check_config(config: dict) -> None:
     """Checks a JSON schema cannot express (after validate_config + defaults)."""
     errs = []
-    for b in config["backends"]:
-        if b not in IMPLEMENTED_BACKENDS:
-            errs.append(f"  config.backends: backend {b!r} is known but not implemented yet "
-                        f"(implemented: {', '.join(IMPLEMENTED_BACKENDS)}; no cases/{b}/avalanche.py). "
-                        f"Remove it from backends.")
     rb = config.get("reference_backend")
     if rb is not None and rb not in config["backends"]:
         errs.append(f"  config.reference_backend = {rb!r}: must be one of backends {config['backends']}")
