@@ -107,10 +107,10 @@ def permeability(centres, radii, L, d_mean, d_over_dx, scheme, eta, c, rho=1000.
     p.collision = lbmcore.Collision.TRT
     p.magic = 3.0 / 16.0
     p.interpolated_bb = scheme == "bfl"
+    p.radius_shift = radius_shift_dx              # the engines' hydrodynamic radius (FluidParams)
     p.body_accel = [g, 0.0, 0.0]
     f = lbmcore.Fluid(p)
-    f.set_spheres(np.asarray(centres, float), np.asarray(radii, float) + radius_shift_dx * dx,
-                  fixed=np.ones(len(radii), np.uint8))
+    f.set_spheres(np.asarray(centres, float), np.asarray(radii, float), fixed=np.ones(len(radii), np.uint8))
     f.step(1)                                     # the sphere nodes are flagged in the first step
     fluid = f.solid_field() == 0
     n_all = fluid.size

@@ -134,7 +134,8 @@ else:
     relax_steps, relax_ub = demscene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P)
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
-                           interpolated=bool(P["interpolated"]), top="pressure", buoyancy=True)
+                           interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
+                           buoyancy=True)
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),

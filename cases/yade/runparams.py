@@ -23,7 +23,7 @@ RANGES = {
     "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
     "sample_grains": (0, 1e3, False), "sample_fluid": (0, 1e3, False),
     "sample_contacts": (0, 1e3, False), "checkpoint_every": (0, 1e3, False),
-    "progress_wall_s": (0, 1e9, False), "threads": (1, 1024, True)}
+    "progress_wall_s": (0, 1e9, False), "threads": (1, 1024, True), "radius_shift_dx": (-0.5, 0.5, True)}
 
 
 def known_profiles():

@@ -90,7 +90,7 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   }
 
   static const char *ALLOWED = "dx, rho, eta, zBottom, zTop, substeps, latticeVelocity, top, bottom, fluidAccel, "
-                               "collision, magic, interpolated, buoyancy, averageVelocity, machWarn, machAbort, "
+                               "collision, magic, interpolated, radius_shift, buoyancy, averageVelocity, machWarn, machAbort, "
                                "fixed, profiles, checkpoint, resume";
   int iarg = 3;
   auto need = [&](int n) {
@@ -142,6 +142,10 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       need(1); magic_ = numeric_arg(k, arg[iarg + 1]); check_range(k, magic_, 0, false, "(0, inf)"); iarg += 2;
     } else if (strcmp(k, "interpolated") == 0) {
       need(1); interpolated_ = yes_no(k, arg[iarg + 1]); iarg += 2;
+    } else if (strcmp(k, "radius_shift") == 0) {
+      need(1); radiusShift_ = numeric_arg(k, arg[iarg + 1]);
+      if (!(std::fabs(radiusShift_) <= 0.5)) fail("keyword 'radius_shift' must be in -0.5 .. 0.5 (lattice spacings)");
+      iarg += 2;
     } else if (strcmp(k, "buoyancy") == 0) {
       need(1); buoyancy_ = yes_no(k, arg[iarg + 1]); iarg += 2;
     } else if (strcmp(k, "averageVelocity") == 0) {
@@ -250,6 +254,7 @@ void FixLbmFluid::build_fluid()
   p.eta = eta_;
   p.magic = magic_;
   p.interpolated_bb = interpolated_;
+  p.radius_shift = radiusShift_;
   p.mach_warn = machWarn_;
   p.mach_abort = machAbort_;
   p.collision = collision_ == "BGK" ? lbm::Collision::BGK : lbm::Collision::TRT;

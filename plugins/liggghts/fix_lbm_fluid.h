@@ -45,6 +45,7 @@ class FixLbmFluid : public Fix {
   std::string top_ = "pressure", bottom_ = "noslip", collision_ = "TRT";
   double fluidAccel_[3] = {0, 0, 0};
   double magic_ = 3.0 / 16.0;
+  double radiusShift_ = 0.0;  // hydrodynamic radius r + radiusShift_ dx
   bool interpolated_ = false, buoyancy_ = true, averageVelocity_ = true;
   double machWarn_ = 0.1, machAbort_ = 0.3;
   int fixed_groupbit_ = 0;           // atoms of this group are immobile walls

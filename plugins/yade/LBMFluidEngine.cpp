@@ -96,6 +96,7 @@ void LBMFluidEngine::buildFluid()
 	p.eta   = double(eta);
 	p.magic = double(magic);
 	p.interpolated_bb = interpolated;
+	p.radius_shift = double(radiusShift);
 	p.average_forces = averageForces;
 	p.mach_warn       = double(machWarn);
 	p.mach_abort      = double(machAbort);

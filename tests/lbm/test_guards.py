@@ -175,3 +175,23 @@ def test_sphere_through_a_non_periodic_face_refused(in_tmp):
             f.set_spheres(np.array([[0.004, 0.004, z]]), np.array([r]))
     f.step(1)
     assert os.listdir(in_tmp) == []
+
+
+def test_radius_shift_is_the_hydrodynamic_radius(in_tmp):
+    # the fluid sees r + radius_shift dx: the same solid nodes, links and forces as a sphere of
+    # that radius without a shift (exactly); out of -0.5 .. 0.5 refused
+    r, s = 3.3e-3, 0.3
+    out = []
+    for radius, shift in ((r, s), (r + s * DX, 0.0)):
+        f = lbmcore.Fluid(params((16, 16, 16), 1.0, radius_shift=shift, body_accel=[1e-3, 0, 0]))
+        f.set_spheres(np.array([[0.008, 0.008, 0.008]]), np.array([radius]), fixed=np.array([1], np.uint8))
+        f.step(20)
+        out.append((f.solid_field().copy(), f.forces().copy(), f.n_links()))
+    assert (out[0][0] == out[1][0]).all() and out[0][2] == out[1][2]
+    assert np.array_equal(out[0][1], out[1][1])
+    f0 = lbmcore.Fluid(params((16, 16, 16), 1.0))
+    f0.set_spheres(np.array([[0.008, 0.008, 0.008]]), np.array([r]))
+    f0.step(1)
+    assert (out[0][0] != 0).sum() > (f0.solid_field() != 0).sum()
+    with pytest.raises(ValueError, match=r"radius_shift = 0.6 dx out of range; allowed: -0.5 .. 0.5"):
+        lbmcore.Fluid(params((8, 8, 8), 1.0, radius_shift=0.6))

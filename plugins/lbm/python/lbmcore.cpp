@@ -128,6 +128,7 @@ PYBIND11_MODULE(lbmcore, m) {
       .def_readwrite("magic", &FluidParams::magic, "TRT magic parameter Lambda")
       .def_readwrite("body_accel", &FluidParams::body_accel, "body force as an ACCELERATION [m/s^2]")
       .def_readwrite("interpolated_bb", &FluidParams::interpolated_bb)
+      .def_readwrite("radius_shift", &FluidParams::radius_shift, "hydrodynamic radius r + radius_shift dx [dx units], |.| <= 0.5")
       .def_readwrite("average_forces", &FluidParams::average_forces, "forces/torques = mean of the last two steps (Ladd 1994)")
       .def_readwrite("u_max_expected", &FluidParams::u_max_expected, "[m/s], startup log only")
       .def_readwrite("mach_warn", &FluidParams::mach_warn)

@@ -63,6 +63,8 @@ void Fluid::validate_and_setup() {
   require_positive("dt", p_.dt, "s");
   require_positive("rho", p_.rho, "kg/m^3");
   require_positive("eta", p_.eta, "Pa s");
+  if (!(std::fabs(p_.radius_shift) <= 0.5))
+    throw ParameterError("radius_shift = " + fmt(p_.radius_shift) + " dx out of range; allowed: -0.5 .. 0.5 (lattice spacings)");
   units_ = Units(p_.dx, p_.dt, p_.rho);
   // lattice size from lengths (whole number of spacings) or node counts
   int* ns[3] = {&p_.nx, &p_.ny, &p_.nz};
@@ -248,7 +250,8 @@ std::string Fluid::startup_log() const {
   o << "\nlbm: body acceleration = (" << p_.body_accel[0] << ", " << p_.body_accel[1] << ", " << p_.body_accel[2]
     << ") m/s^2; sphere links: " << (p_.interpolated_bb ? "linear interpolated bounce-back (BFL)" : "half-way bounce-back")
     << (std::count(links_in_sweep_.begin(), links_in_sweep_.end(), 1) ? " in the kernel's sweep" : " in a separate pass")
-    << ", refill: equilibrium, particle forces: " << (p_.average_forces ? "mean of the last two steps" : "last step") << "\n";
+    << ", refill: equilibrium, particle forces: " << (p_.average_forces ? "mean of the last two steps" : "last step")
+    << ", hydrodynamic radius r + " << p_.radius_shift << " dx\n";
   if (!spheres_.empty()) {
     double dmin = 1e300, dmax = 0;
     for (const Sphere& s : spheres_) {
@@ -296,9 +299,9 @@ void Fluid::set_spheres(std::size_t n, const double* x, const double* y, const d
     }
     sp.r = units_.length_to_lat(r[s]);
     if (!(sp.r > 0.0)) throw ParameterError("sphere " + std::to_string(s) + ": r = " + fmt(r[s]) + " m must be > 0");
-    // Along a non-periodic axis the sphere must lie inside the box (touching a face is
-    // allowed, to a round-off of 1e-9 dx): a sphere through a wall or an outlet has links to
-    // nodes that do not exist and its force would be wrong without any sign of it.
+    // Along a non-periodic axis the sphere (its true radius) must lie inside the box
+    // (touching a face is allowed, to a round-off of 1e-9 dx): a sphere through a wall or an
+    // outlet has links to nodes that do not exist and its force would be wrong without any sign.
     for (int a = 0; a < 3; ++a) {
       if (g_.periodic[a]) continue;
       const double tol = 1e-9, L = g_.n(a);
@@ -307,6 +310,7 @@ void Fluid::set_spheres(std::size_t n, const double* x, const double* y, const d
                              fmt(r[s]) + " m crosses the non-periodic faces of the box; allowed: r <= " +
                              char('x' + a) + " <= " + fmt(L * p_.dx) + " m - r");
     }
+    sp.r += p_.radius_shift;   // the hydrodynamic radius (params.hpp)
     for (int a = 0; a < 3; ++a)
       if (g_.periodic[a] && 2.0 * sp.r + 2.0 > g_.n(a))
         throw ParameterError("sphere " + std::to_string(s) + ": diameter 2r/dx = " + fmt(2 * sp.r) +

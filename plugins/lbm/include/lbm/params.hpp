@@ -42,6 +42,11 @@ struct FluidParams {
   // the force density is rho_local * body_accel.
   std::array<double, 3> body_accel{{0.0, 0.0, 0.0}};
   bool interpolated_bb = false;  // linear interpolated bounce-back (BFL 2001) on sphere links
+  // Hydrodynamic radius: the fluid sees every sphere with radius r + radius_shift dx (in
+  // lattice spacings, |shift| <= 0.5). A calibration of the sub-grid wall position: at
+  // d/dx = 10 the permeability of dense packings is 6-14 % too high with either scheme and a
+  // shift of ~0.03 dx removes it (cases/permeability, records/paper/checks/permeability).
+  double radius_shift = 0.0;
   // forces()/torques() are the mean of the momentum exchange of the last two time steps
   // (Ladd 1994). The D3Q19 staggered momentum invariant sum_x (-1)^(x_a + t) j_a oscillates
   // with period 2 and is not damped by collision or bounce-back; in fluid nodes nearly closed
