@@ -164,14 +164,16 @@ def test_lattice_too_large_refused(in_tmp):
 
 
 def test_sphere_through_a_non_periodic_face_refused(in_tmp):
-    # z is bounded (no-slip floor, pressure top): a sphere must lie inside; touching the floor
-    # (a grain resting on it) is allowed; x, y are periodic: a sphere across them is wrapped
+    # z is bounded (no-slip floor, pressure top): a sphere must lie inside up to a contact
+    # overlap of r/2 with a face (a soft grain pressed on the floor: tests/lbm/
+    # test_contact_pressure.py uses 0.4 dx of 5.3 dx); x, y are periodic: wrapped
     f = lbmcore.Fluid(params((8, 8, 8), 1.0, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.pressure_outlet()}))
     r = 2e-3
     f.set_spheres(np.array([[0.0005, 0.004, r]]), np.array([r]))          # across x-/x+, on the floor
-    for z in (r - 1e-4, 8 * DX - r + 1e-4, -0.01, 0.5):
-        with pytest.raises(ValueError, match=r"sphere 0: z = .* crosses the non-periodic faces of the box; "
-                                             r"allowed: r <= z <= 0.008 m - r"):
+    f.set_spheres(np.array([[0.004, 0.004, 0.6 * r]]), np.array([r]))     # pressed 0.4 r into the floor
+    for z in (0.45 * r, 8 * DX - 0.45 * r, -0.01, 0.5):
+        with pytest.raises(ValueError, match=r"sphere 0: z = .* crosses a non-periodic face of the box by more than "
+                                             r"r/2; allowed: r/2 <= z <= 0.008 m - r/2"):
             f.set_spheres(np.array([[0.004, 0.004, z]]), np.array([r]))
     f.step(1)
     assert os.listdir(in_tmp) == []

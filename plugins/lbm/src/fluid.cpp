@@ -299,16 +299,17 @@ void Fluid::set_spheres(std::size_t n, const double* x, const double* y, const d
     }
     sp.r = units_.length_to_lat(r[s]);
     if (!(sp.r > 0.0)) throw ParameterError("sphere " + std::to_string(s) + ": r = " + fmt(r[s]) + " m must be > 0");
-    // Along a non-periodic axis the sphere (its true radius) must lie inside the box
-    // (touching a face is allowed, to a round-off of 1e-9 dx): a sphere through a wall or an
-    // outlet has links to nodes that do not exist and its force would be wrong without any sign.
+    // Along a non-periodic axis the sphere (its true radius) must lie inside the box, up to a
+    // contact overlap with the face of at most half its radius (a soft grain pressed on a
+    // wall): a sphere further through a wall or an outlet, or outside, has most of its links
+    // to nodes that do not exist and its force would be wrong without any sign of it.
     for (int a = 0; a < 3; ++a) {
       if (g_.periodic[a]) continue;
-      const double tol = 1e-9, L = g_.n(a);
-      if (sp.x[a] - sp.r < -tol || sp.x[a] + sp.r > L + tol)
+      const double L = g_.n(a);
+      if (sp.x[a] - 0.5 * sp.r < 0.0 || sp.x[a] + 0.5 * sp.r > L)
         throw ParameterError("sphere " + std::to_string(s) + ": " + char('x' + a) + " = " + fmt(pos[a]) + " m, r = " +
-                             fmt(r[s]) + " m crosses the non-periodic faces of the box; allowed: r <= " +
-                             char('x' + a) + " <= " + fmt(L * p_.dx) + " m - r");
+                             fmt(r[s]) + " m crosses a non-periodic face of the box by more than r/2; allowed: r/2 <= " +
+                             char('x' + a) + " <= " + fmt(L * p_.dx) + " m - r/2");
     }
     sp.r += p_.radius_shift;   // the hydrodynamic radius (params.hpp)
     for (int a = 0; a < 3; ++a)
