@@ -7,7 +7,7 @@ interpolated: true       # linear interpolated bounce-back (BFL) on sphere links
                          # half-way bounce-back a fluid node trapped between two grains in near
                          # contact reached 0.35 m/s (Mach 0.3) in a smoke dense bed at t = 15 ms
                          # (grains at 4e-4 m/s); with BFL the same run stays at Mach 0.028
-radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.5 % at d/dx 10 for half-way (any
+radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.6 % at d/dx 10 for half-way (any
                          # tau) and BFL at tau 0.518; BFL at tau 0.86 needs more (records/paper/checks/permeability)
 rho_f: 1000.0            # [kg/m3]
 eta: 0.025               # [Pa s]
