@@ -16,8 +16,9 @@ samples so far) are written every checkpoint_every simulated seconds into DIR/ch
 at an iteration where a fluid step starts, and the run continues from what it wrote (the
 scene and the fluid reloaded, as a resumed process does: loading rebuilds the collider's
 lists, whose order sets the order in which contact forces are summed), so a resumed run is
-bitwise identical to the uninterrupted one at the same thread count. --resume refuses (exit 65, one line naming what differs) a checkpoint written for
-another bed, backend, theta or physics parameter (cases/yade/runident.py: t_end, intervals
+bitwise identical to the uninterrupted one at the same thread count. --resume refuses
+(exit 65, one line naming what differs) a checkpoint written for another bed, backend,
+theta or physics parameter (cases/yade/runident.py: t_end, intervals
 and threads may change). One process at a time writes DIR (a lock on DIR/.lock). Outputs are
 written atomically (temporary file + rename), run.json last: a folder without run.json
 (status done) is not a finished run; a run started from the bed removes an earlier attempt's

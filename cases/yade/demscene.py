@@ -32,6 +32,14 @@ def load_bed(path, die):
     return bed, meta
 
 
+def _distances(A, B, meta):
+    """Centre distances (len(A), len(B)) [m], minimum image in the periodic x, y."""
+    d = A[:, None, :] - B[None, :, :]
+    for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
+        d[..., a] -= L * np.round(d[..., a] / L)
+    return np.linalg.norm(d, axis=2)
+
+
 def check_overlaps(bed, meta, die):
     """Grains overlapping the base by more than a radius: a mobile centre below the floor,
     or inside a fixed grain (periodic in x, y). Calls die(message) on the first one."""
@@ -40,10 +48,7 @@ def check_overlaps(bed, meta, die):
         i = mob.index[np.argmin(mob.z.to_numpy())]
         die(f"grain {int(bed.id[i])} overlaps the base by more than its radius (centre z = {bed.z[i]:.3g} m < 0)")
     if len(fix) and len(mob):
-        d = mob[["x", "y", "z"]].to_numpy()[:, None, :] - fix[["x", "y", "z"]].to_numpy()[None, :, :]
-        for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
-            d[..., a] -= L * np.round(d[..., a] / L)
-        dist = np.linalg.norm(d, axis=2)
+        dist = _distances(mob[["x", "y", "z"]].to_numpy(), fix[["x", "y", "z"]].to_numpy(), meta)
         bad = np.argwhere(dist < fix.r.to_numpy()[None, :])
         if len(bad):
             m_, f_ = bad[0]
@@ -54,10 +59,7 @@ def check_overlaps(bed, meta, die):
     # forces ~ kn r and blow the bed apart, or its collider abort
     X, R = mob[["x", "y", "z"]].to_numpy(), mob.r.to_numpy()
     for lo in range(0, len(X), 256):
-        d = X[lo:lo + 256, None, :] - X[None, :, :]
-        for a, L in ((0, meta["L_x"]), (1, meta["L_y"])):
-            d[..., a] -= L * np.round(d[..., a] / L)
-        dist = np.linalg.norm(d, axis=2)
+        dist = _distances(X[lo:lo + 256], X, meta)
         rows = np.arange(lo, min(lo + 256, len(X)))
         dist[rows - lo, rows] = np.inf
         bad = np.argwhere(dist < np.maximum(R[lo:lo + 256, None], R[None, :]))

@@ -112,15 +112,8 @@ def test_bad_inputs(bed, tmp_path, extra, message):  # noqa: F811
 
 
 def test_fluid_abort_marks_the_run_failed(bed, tmp_path):  # noqa: F811
-    # as the YADE case: a Mach abort ends with one error line, exit 1 and run.json "failed"
-    out = tmp_path / "run"
-    p = run(bed, out, "--set", "g=3000", "--set", "t_end=0.05")
-    errs = [l for l in p.stderr.splitlines() if "avalanche.py: error:" in l]
-    assert p.returncode == 1 and len(errs) == 1 and "Mach" in errs[0], p.stderr[-1500:]
-    assert "Traceback" not in p.stderr
-    import json
-    r = json.loads((out / "run.json").read_text())
-    assert r["status"] == "failed" and "Mach" in r["error"]
+    # the YADE case's check (one error line, exit 1, run.json "failed"), on this driver
+    _yade_case_test().fluid_abort(run, bed, tmp_path / "run")
 
 
 def _children(pid):

@@ -185,18 +185,22 @@ def test_heavily_overlapping_grains_refused(bed, tmp_path):
     assert not (tmp_path / "run").exists()
 
 
-def test_fluid_abort_marks_the_run_failed(bed, tmp_path):
-    # g = 3000 m/s2 drives the fluid past Mach 0.3 within a millisecond: one error line, exit
-    # status 1, run.json "failed" with the reason (never left "running"), samples kept
-    out = tmp_path / "run"
+def fluid_abort(run, bed, out):
+    """A run that g = 3000 m/s2 drives past Mach 0.3 within a millisecond (any backend's `run`):
+    one error line naming Mach, exit status 1, no traceback, run.json "failed" with the
+    reason (never left "running"). Returns run.json."""
     p = run(bed, out, "--set", "g=3000", "--set", "t_end=0.05")
     errs = [l for l in p.stderr.splitlines() if "avalanche.py: error:" in l]
-    assert p.returncode == 1 and len(errs) == 1 and "Mach number" in errs[0], p.stderr[-1500:]
+    assert p.returncode == 1 and len(errs) == 1 and "Mach" in errs[0], p.stderr[-1500:]
     assert "Traceback" not in p.stderr
-    import json
     r = json.loads((out / "run.json").read_text())
-    assert r["status"] == "failed" and "Mach" in r["error"] and 0 < r["t_end"] < 0.05
-    assert (out / "grains.parquet").exists()
+    assert r["status"] == "failed" and "Mach" in r["error"]
+    return r
+
+
+def test_fluid_abort_marks_the_run_failed(bed, tmp_path):
+    r = fluid_abort(run, bed, tmp_path / "run")
+    assert 0 < r["t_end"] < 0.05 and (tmp_path / "run" / "grains.parquet").exists()   # the samples so far
 
 
 def test_damaged_or_planted_checkpoint_refused(bed, tmp_path):
