@@ -54,7 +54,7 @@ test-inside: build-inside test-single-inside
 	python -m pytest tests
 
 # the LBM core's validation suite on the single-precision build (CMake LBM_SINGLE=ON: float
-# populations; round-off tolerances scaled by tests/lbm/lbm_helpers.ROUNDOFF)
+# populations; round-off tolerances scaled by immersed/lbmcases.ROUNDOFF)
 test-single-inside:
 	$(call cmake_build,$(BUILD)-single,-DLBM_SINGLE=ON -DLBM_BUILD_YADE=OFF -DLBM_BUILD_LIGGGHTS=OFF)
 	PYTHONPATH=$(CURDIR)/$(BUILD)-single/python:$(PYTHONPATH) python -m pytest -p no:cacheprovider tests/lbm

@@ -2,36 +2,21 @@
 #   snakemake -c2 --configfile workflow/config/quick.yaml          (local)
 #   snakemake --profile workflow/profiles/slurm --configfile workflow/config/paper.yaml
 # Documentation: workflow/README.md. Outputs: results/{profile}/...
-import glob
-import os
 import re
 import shutil
 import sys
 
-from snakemake.utils import min_version, validate
+from snakemake.utils import min_version
 
 min_version("9.0")
-
-sys.path.insert(0, os.path.join(workflow.basedir, "workflow", "scripts"))
-import wfutil  # noqa: E402
 
 if "profile" not in config:
     configfile: "workflow/config/smoke.yaml"
 
-SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
-wfutil.validate_config(config, SCHEMA)   # readable messages (config path + explanation)
-validate(config, SCHEMA)                 # the same schema; fills the defaults
-wfutil.check_config(config)              # what a schema cannot say (backends implemented, ...)
 
-PROFILE = config["profile"]
-BACKENDS = config["backends"]
-GRID = wfutil.grid(config)
-FIGS = wfutil.figure_list(config)
-R = f"results/{PROFILE}"
-# The analysis is code: the jobs that run postproc (analyse_run, model_fit, figure) take its
-# sources as inputs, so changing postproc reruns exactly those (and never a DEM/LBM run).
-POSTPROC_CODE = sorted(os.path.relpath(p, workflow.basedir) for p in
-                       glob.glob(os.path.join(workflow.basedir, "postproc", "**", "*.py"), recursive=True))
+include: "workflow/rules/common.smk"   # config validation, constants, input and param functions
+
+
 DEPLOY_APPTAINER = "apptainer" in str(workflow.deployment_settings.deployment_method).lower()
 
 # Jobs run in the Apptainer image with --sdm apptainer (the SLURM profile). Snakemake
@@ -52,10 +37,6 @@ wildcard_constraints:
     nu0=r"0\.\d{2,3}",
     theta=r"\d+(\.\d+)?",
     fig="|".join(wfutil.FIGURES),
-
-
-def res(stage, key, default):
-    return config.get("resources", {}).get(stage, {}).get(key, default)
 
 
 include: "workflow/rules/prepare.smk"

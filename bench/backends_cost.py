@@ -17,8 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "cases" / "yade"))
-import bedio  # noqa: E402
+from immersed import bedio
 
 bed_path, n = sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 5000
 k = int(sys.argv[3]) if len(sys.argv) > 3 else 1

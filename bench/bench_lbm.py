@@ -32,7 +32,6 @@ import time
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 NX, NY, NZ = 60, 60, 350
 DX, DT, RHO = 6.9e-5, 2.3e-5, 1000.0  # paper resolution: d/dx = 10, c = 3 m/s
 ETA = 0.025
@@ -55,7 +54,7 @@ def spheres_bcc(rng):
 
 def fluid(nz=NZ, interpolated=True):
     """The benchmark's fluid: NX x NY x nz, no-slip bottom, constant-pressure top, x/y periodic
-    (lbmcore imported here: the caller sets OMP_NUM_THREADS and sys.path first)."""
+    (lbmcore imported here: the caller sets OMP_NUM_THREADS and PYTHONPATH first)."""
     import lbmcore
     p = lbmcore.FluidParams(nx=NX, ny=NY, nz=nz, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True,
                             interpolated_bb=interpolated)
@@ -88,7 +87,6 @@ def run_one(threads, repeats, steps, variants):
     lb = {}
     lb_err = {}
     if variants:
-        sys.path.insert(0, HERE)
         try:
             import lbmpy_kernel
             for v in variants:

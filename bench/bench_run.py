@@ -8,7 +8,7 @@ drivers' own split: run.json `wall_split_s`, cases/yade/avalanche.py, cases/ligg
         [--profile quick] [--backends yade,liggghts] [--yade-j N] [--work DIR] [--json FILE]
 
 It runs the checkout's own builds (build/yade, build/bin/liggghts-lbm), as the workflow does
-(workflow/scripts/run_backend.py: `yade -n -x ... --set threads=N`, the fluid's OpenMP threads;
+(immersed/run_backend.py: `yade -n -x ... --set threads=N`, the fluid's OpenMP threads;
 YADE's DEM runs 1 thread unless --yade-j N gives `yade -j N`). To compare two versions, run it
 from two checkouts (e.g. a `git worktree` of the older commit, built with `make build-inside`)
 one after the other, on the same host with nothing else running.
@@ -24,7 +24,6 @@ initial state (use a prepared bed, cases/yade/prepare.py, for physics).
 import argparse
 import json
 import math
-import os
 import subprocess
 import sys
 import tempfile
@@ -34,10 +33,9 @@ import numpy as np
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "cases" / "yade"))
-import bedio  # noqa: E402
+from immersed import bedio
 
-D = 6.9e-4   # d_mean [m] (SPEC 1)
+D = 6.9e-4   # d_mean [m] (docs/physics.md section 1)
 A_XY, A_Z = 1.2, math.sqrt(1.0 - 2 * 0.6 ** 2) * 2  # cell / d: body diagonal = d (touching)
 
 

@@ -1,14 +1,10 @@
 #!/usr/bin/env python3
 """Drag error table: fixed sphere in a periodic cubic box (simple cubic array) vs the
-Sangani-Acrivos series, K = F_SA/(6 pi eta a U_s) (definitions in tests/lbm/lbm_helpers.py
+Sangani-Acrivos series, K = F_SA/(6 pi eta a U_s) (definitions in immersed/lbmcases.py
 and plugins/lbm/README.md). Usage:
-  PYTHONPATH=build-host/python python3 bench/drag_table.py
+  containers/run python3 bench/drag_table.py
 """
-import os
-import sys
-
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests", "lbm"))
-from lbm_helpers import fixed_sphere_drag  # noqa: E402
+from immersed.lbmcases import fixed_sphere_drag
 
 cases = [(4, 14), (4, 20), (6, 21), (6, 30), (8, 28), (8, 40)]
 print("| a/dx | L/dx | c | K_SA | K (BFL) | err BFL | K (bounce-back) | err BB | steps |")

@@ -2,15 +2,14 @@
 bed (radius 5 dx, BCC, solid fraction ~0.6) cut to the lower 70 % of a 60 x 60 x nz box.
 Tells whether the link pass is limited by memory (ns per link falls when the box fits the L3)
 or by the work per link (it does not: plugins/lbm/NOTES-perf.md, session 9).
-usage: OMP_NUM_THREADS=1 containers/run python3 bench/linksize.py MODULE_DIR NZ [NZ ...]
-       (MODULE_DIR: the folder holding lbmcore, e.g. build/python)"""
-import os
+usage: OMP_NUM_THREADS=1 containers/run python3 bench/linksize.py NZ [NZ ...]
+       (lbmcore from PYTHONPATH: containers/run puts build/python there)"""
 import sys
-sys.path.insert(0, sys.argv[1])
+
 import numpy as np
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import bench_lbm as B
-for nz in [int(a) for a in sys.argv[2:]]:
+
+import bench_lbm as B   # this folder (the script's own folder is on sys.path)
+for nz in [int(a) for a in sys.argv[1:]]:
     fs = B.fluid(nz)
     rng = np.random.default_rng(0)
     pos, r = B.spheres_bcc(rng)

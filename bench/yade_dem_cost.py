@@ -3,13 +3,11 @@ in YADE on a bed (ViscElMat as cases/yade/avalanche.py, no fluid), theta 26, smo
 Prints RESULT {json}: wall seconds of O.run(NSTEPS), particles, us per particle-step."""
 import json
 import math
-import os
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(sys.argv[0])), "..", "cases", "yade"))
-import bedio  # noqa: E402
-from yade import O, utils  # noqa: E402
+from immersed import bedio
+from yade import O, utils
 from yade.wrapper import *  # noqa: E402,F401,F403
 
 bed, meta = bedio.read_bed(sys.argv[1])

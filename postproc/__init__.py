@@ -1,8 +1,8 @@
-"""postproc: backend-independent analysis of the raw output schema (SPEC 5-8).
+"""postproc: backend-independent analysis of the raw output schema (docs/physics.md section 5-8).
 
 Modules: schema (readers + validation), slices (exact sphere-slab volumes),
-observables (SPEC 6), model (SPEC 7 equations), fits (constants with errors),
-figures (SPEC 8, one module per figure), synthetic (synthetic raw data for tests).
+observables (docs/physics.md section 6), model (docs/physics.md section 7 equations), fits (constants with errors),
+figures (docs/physics.md section 8, one module per figure), synthetic (synthetic raw data for tests).
 """
 from . import schema, slices, observables, model, fits  # noqa: F401
 

@@ -1,4 +1,4 @@
-"""Creep regime, trigger and failure of one run (SPEC 6), from its time series.
+"""Creep regime, trigger and failure of one run (docs/physics.md section 6), from its time series.
 
 Input: the per-sample scalars of :func:`postproc.observables.time_series` (t, eps_dot_zx,
 eps_zx, eps_zz, tan_psi, nu, and p_f0 when the run has a fluid) and the run's run.json

@@ -1,4 +1,4 @@
-"""Fits of the model constants (SPEC section 7) with uncertainties, numpy only.
+"""Fits of the model constants (docs/physics.md section 7) with uncertainties, numpy only.
 
 All fits are least squares. Uncertainties are standard errors from the covariance
 matrix: with ``sigma`` given (per-point standard deviations) cov = (J^T W J)^-1

@@ -1,4 +1,4 @@
-"""Continuum model of the creep and trigger of an immersed dense bed (SPEC section 7,
+"""Continuum model of the creep and trigger of an immersed dense bed (docs/physics.md section 7,
 Sec. V of Mutabaruka et al. 2014). Every function takes SI inputs (m, s, Pa, kg/m^3,
 Pa s, m/s^2; angles in degrees unless the name ends in _rad) and works on numpy
 arrays. Heights z are measured from the top of the rough base (0 <= z <= H_s).
@@ -17,7 +17,7 @@ with the characteristic time (eps_dot_zz(0) = -1/t_c)
   t_c = c eta nu_0 H / (2 (R - 1) d^2 (1 - nu_0)^3 (rho_s - rho_f) g cos(theta))   (Eq. 30)
 and, to first order in t/t_c, nu/nu_0 = 1 - t/t_c (Eq. 32), eps_zz = -t/t_c (Eq. 34).
 The paper's text was not available to check these forms symbol by symbol; they
-follow from the SPEC equations above (see NOTES.md).
+follow from the equations above (docs/physics.md section 7) (see NOTES.md).
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The fitted constants of the continuum model (SPEC 7) from a table of runs: one place for
+"""The fitted constants of the continuum model (docs/physics.md section 7) from a table of runs: one place for
 the sequence of fits, used by the workflow's model_fit rule (report constants) and by the
 figures that draw the model (postproc/figures/_runtable.model_fits). Fits: postproc.fits.
 

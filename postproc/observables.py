@@ -1,4 +1,4 @@
-"""Observables of SPEC section 6, computed from the raw schema only.
+"""Observables of docs/physics.md section 6, computed from the raw schema only.
 
 Conventions
 -----------
@@ -150,7 +150,7 @@ def centre_of_mass_velocity(grains: pd.DataFrame, meta: dict) -> pd.DataFrame:
 
 def global_packing_fraction(grains: pd.DataFrame, meta: dict,
                             thickness: float | None = None) -> pd.DataFrame:
-    """Global packing fraction nu(t) of the bed (SPEC 4 definition, followed in time).
+    """Global packing fraction nu(t) of the bed (docs/physics.md section 4 definition, followed in time).
 
     Bed surface h_s(t) = H_s + mean vertical displacement (since the first sample) of
     the grains that were in the top slice [H_s - Dz, H_s] at the first sample

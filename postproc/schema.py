@@ -1,4 +1,4 @@
-"""Readers of the raw output schema (SPEC section 5) into pandas, with validation.
+"""Readers of the raw output schema (docs/physics.md section 5) into pandas, with validation.
 
 Every backend (YADE, LIGGGHTS, ...) writes the same files into a run folder::
 
@@ -31,7 +31,7 @@ __all__ = [
 
 
 class SchemaError(ValueError):
-    """A raw output file does not follow the schema of SPEC section 5."""
+    """A raw output file does not follow the schema of docs/physics.md section 5."""
 
 
 # column -> kind: 'f' float64, 'i' int64, 'b' bool

@@ -1,4 +1,4 @@
-"""Synthetic raw runs in the schema of SPEC 5 with a prescribed (known) motion, for
+"""Synthetic raw runs in the schema of docs/physics.md section 5 with a prescribed (known) motion, for
 tests and for rendering the figures without a simulation. Not physics: the grain
 velocities follow the affine field v_x = gamma_dot(t) h, v_z = eps_dot_zz... chosen
 by the caller (plus optional noise), the fluid pressure follows Eq. 23 of the

@@ -1,6 +1,6 @@
 """Numbers of the LBM fluid-solver validation sheet (Fig. S3), from short lbmcore runs
 set up exactly as the solver's tests (tests/lbm/, reference values and definitions in
-tests/lbm/lbm_helpers.py; lattice units dx = 1 mm, dt = 1 ms, rho = 1000 kg/m^3, so
+immersed/lbmcases.py; lattice units dx = 1 mm, dt = 1 ms, rho = 1000 kg/m^3, so
 every number below is SI):
 
   poiseuille_profile  steady body-force driven channel between two no-slip walls
@@ -24,27 +24,20 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
 
 import numpy as np
 import pandas as pd
 
-_HERE = os.path.dirname(os.path.realpath(__file__))   # through a symlinked postproc/ too
-_LBM_TESTS = os.path.join(_HERE, "..", "tests", "lbm")
-
-
 def _helpers():
-    """lbmcore and the test helpers (the same definitions and reference values as the
-    solver's tests). ImportError with the reason when lbmcore is not built."""
+    """lbmcore and the validation cases (immersed.lbmcases: the same definitions and reference
+    values as the solver's tests). ImportError with the reason when lbmcore is not built."""
     try:
         import lbmcore
     except ImportError as e:
         raise ImportError(f"validation_data needs the lbmcore module (make build; PYTHONPATH=build/python): {e}") from e
-    if _LBM_TESTS not in sys.path:
-        sys.path.insert(0, _LBM_TESTS)
-    import lbm_helpers
-    return lbmcore, lbm_helpers
+    from immersed import lbmcases
+    return lbmcore, lbmcases
 
 
 def _rows(case, series, xname, x, yname, y, ref=None, **extra):
@@ -58,7 +51,7 @@ def _rows(case, series, xname, x, yname, y, ref=None, **extra):
 
 
 def poiseuille(nz, tau, collision, g_lat=1e-5):
-    """Steady force-driven channel (lbm_helpers.poiseuille_channel, the tests' setup).
+    """Steady force-driven channel (lbmcases.poiseuille_channel, the tests' setup).
     Returns z (m), u_x (m/s), u_exact (m/s)."""
     _, H = _helpers()
     z, u, exact = H.poiseuille_channel(nz, tau, collision, g_lat)

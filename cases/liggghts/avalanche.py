@@ -1,14 +1,14 @@
-"""Immersed granular avalanche (SPEC section 5) in LIGGGHTS 3.8 with the project's LBM fluid
+"""Immersed granular avalanche (docs/physics.md section 5) in LIGGGHTS 3.8 with the project's LBM fluid
 (fix lbm/fluid in build/bin/liggghts-lbm). The same run as cases/yade/avalanche.py, from
 the same bed file, the same run profiles and the same command line, writing the same raw
-outputs (SPEC section 5) into --out: grains.parquet, contacts.parquet,
+outputs (docs/physics.md section 5) into --out: grains.parquet, contacts.parquet,
 fluid_profiles.parquet and, last, run.json.
 
     python3 cases/liggghts/avalanche.py --bed BED.parquet --profile smoke --theta 26 --out DIR
     ... --set t_end=0.05 --set kn=2e4     override parameters of the profile
     ... --resume                          continue from the last checkpoint in DIR
 
-Run inside the runtime (containers/run). Parameters: cases/yade/run_profiles/<profile>.yaml
+Run inside the runtime (containers/run). Parameters: immersed/profiles/run/<profile>.yaml
 (shared with YADE), overridden by --set key=value.
 
 How: the bed becomes a LIGGGHTS data file (DIR/work/bed.data: type 1 mobile, type 2 the
@@ -51,7 +51,6 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "cases" / "yade"))
 BIN = Path(os.environ.get("IMMERSED_LIGGGHTS", ROOT / "build" / "bin" / "liggghts-lbm"))
 
 
@@ -61,7 +60,7 @@ def die(msg):
 
 
 # ---------------------------------------------------------------- parameters (as cases/yade/avalanche.py)
-import runparams  # noqa: E402  (cases/yade/runparams.py: CLI, profile + --set + ranges, shared)
+from immersed import runparams  # noqa: E402  (CLI, profile + --set + ranges, shared by the backends)
 
 args = runparams.avalanche_args(__doc__, None, die)
 P = runparams.load(args.profile, args.set, die)
@@ -70,14 +69,14 @@ if not BIN.exists():
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-import bedio  # noqa: E402
+from immersed import bedio, provenance
 
-import demscene  # noqa: E402  (bed checks shared with the YADE case)
+from immersed import runsetup  # noqa: E402  (bed checks shared with the YADE case)
 
-bed, meta = demscene.load_bed(args.bed, die)
-demscene.check_time_step(bed, P, die)
+bed, meta = runsetup.load_bed(args.bed, die)
+runsetup.check_time_step(bed, P, die)
 
-G = demscene.run_geometry(meta, P, args.theta)
+G = runsetup.run_geometry(meta, P, args.theta)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 dt = P["dt_dem"]
@@ -116,7 +115,7 @@ work = out / "work"           # data file, input scripts, sample files, logs of 
 resume = args.resume and (ckpt / "state.json").exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
-import runident  # noqa: E402  (cases/yade/runident.py: run identity, folder lock)
+from immersed import runident  # noqa: E402  (run identity, folder lock)
 
 ident = runident.identity(bed, meta, P, "liggghts", args.profile, args.theta)
 runident.open_run_folder(out, ckpt, ident, resume, die)   # one writer; every input is checked above
@@ -181,7 +180,7 @@ C_FMT = " ".join(["%.12g"] * 12)   # compute columns are doubles (ids too)
 
 def relax_block(n0):
     """First segment only: the bed brought to rest under this contact law and the buoyant
-    weight, untilted, without fluid (as cases/yade/demscene.py relax does in YADE): viscous
+    weight, untilted, without fluid (as immersed/yadescene.py relax does in YADE): viscous
     damping with a time m_mean / b = 1000 dt until the mean grain speed < 1e-6 m/s
     (checked every 1000 steps, at most 200000 steps); then every velocity zeroed and the
     clock reset to step 0 (LIGGGHTS 3.8 has no `set omega`: angular velocities, held by
@@ -289,11 +288,7 @@ def run_segment(n0, nsteps, last):
 
 
 # ---------------------------------------------------------------- run, segment by segment
-try:
-    commit = subprocess.run(["git", "-C", str(ROOT), "describe", "--always", "--dirty"], capture_output=True,
-                            text=True).stdout.strip() or "unknown"
-except OSError:
-    commit = "unknown"
+commit = provenance.code_version()
 print(f"avalanche: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains), theta = {args.theta} deg, "
       f"profile {args.profile}, lattice {meta['L_x'] / dx:.0f} x {meta['L_y'] / dx:.0f} x {nz}, kappa {kappa:.3g}, "
       f"{'resumed at step %d' % state['step'] if resume else 'from rest'}", flush=True)

@@ -1,4 +1,4 @@
-"""Immersed granular avalanche (SPEC section 5) with OpenFOAM v1912's DPMFoam: an
+"""Immersed granular avalanche (docs/physics.md section 5) with OpenFOAM v1912's DPMFoam: an
 unresolved CFD-DEM cross-check of the LBM runs on the same bed.
 
     python3 cases/openfoam/avalanche.py --bed BED.parquet --profile smoke --theta 26 --out DIR
@@ -9,19 +9,18 @@ Same command line as cases/yade/avalanche.py. Checks every input before anything
 written (bed file, profile, theta, mesh versus bed, every grain inside the mesh), writes
 the OpenFOAM case into DIR/case (templates in cases/openfoam/templates, Allrun, Allclean),
 runs it (blockMesh, DPMFoam inject stage, setgrains.py, DPMFoam run stage) and converts
-its output into the raw schema of SPEC section 5 in DIR: grains.parquet,
+its output into the raw schema of docs/physics.md section 5 in DIR: grains.parquet,
 contacts.parquet (empty: DPMFoam does not write its contacts), fluid_profiles.parquet
 and, last, run.json. Modelling choices (buoyancy, fixed grains, contact-law mismatch,
 periodicity): cases/openfoam/README.md.
 
-Parameters: the physical ones from cases/yade/run_profiles/<profile>.yaml (shared with
-the YADE backend), the OpenFOAM ones from cases/openfoam/run_profiles/<profile>.yaml;
+Parameters: the physical ones from immersed/profiles/run/<profile>.yaml (shared with
+the YADE backend), the OpenFOAM ones from immersed/profiles/openfoam/<profile>.yaml;
 --set key=value overrides either.
 """
 from __future__ import annotations
 
 import math
-import os
 import re
 import shutil
 import subprocess
@@ -31,9 +30,6 @@ from pathlib import Path
 from string import Template
 
 HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-sys.path.insert(0, str(ROOT / "cases" / "yade"))
-sys.path.insert(0, str(HERE))
 
 
 
@@ -44,14 +40,14 @@ def die(msg):
 
 # ---------------------------------------------------------------- parameters
 def parse_args(argv):
-    import runparams
+    from immersed import runparams
     return runparams.avalanche_args(__doc__, argv, die, resume_help="continue the DPMFoam run in --out")
 
 
 # the physical parameters this backend uses from the shared (YADE) run profile
 SHARED = ("H_f_extra_d", "rho_f", "eta", "rho_s", "g", "mu_s", "kn", "gamma_n", "kt_over_kn", "gamma_t",
           "dt_dem", "t_end", "sample_grains", "sample_fluid", "sample_contacts")
-OF_RANGES = {  # the OpenFOAM parameters (cases/openfoam/run_profiles): (low, high, inclusive low)
+OF_RANGES = {  # the OpenFOAM parameters (immersed/profiles/openfoam): (low, high, inclusive low)
     "tile": (1, 10, True), "cells_per_L": (1, 100, True), "dz_d": (0, 100, False), "poisson": (-1, 0.5, False),
     "mu_wall": (0, 10, True), "dt_factor": (0, 1, False), "length_unit": (0, 1, True), "settle_time": (0, 10, True),
     "alphaMax": (0, 1, False), "mesh_L_x": (0, math.inf, True), "mesh_L_y": (0, math.inf, True),
@@ -60,14 +56,14 @@ INTEGER = ("tile", "cells_per_L")
 
 
 def load_profile(name, sets):
-    """The shared run profile (cases/yade/runparams.py: ranges, --set) with this backend's
-    own parameters (cases/openfoam/run_profiles/<name>.yaml) added; returns the SHARED
+    """The shared run profile (immersed/runparams.py: ranges, --set) with this backend's
+    own parameters (immersed/profiles/openfoam/<name>.yaml) added; returns the SHARED
     physical parameters and the OpenFOAM ones."""
     import yaml
-    import runparams
-    fp = HERE / "run_profiles" / f"{name}.yaml"
+    from immersed import runparams
+    fp = runparams.PROFILES / "openfoam" / f"{name}.yaml"
     if not fp.exists():
-        known = sorted(set(p.stem for p in (HERE / "run_profiles").glob("*.yaml")) & set(runparams.known_profiles()))
+        known = sorted(set(p.stem for p in (runparams.PROFILES / "openfoam").glob("*.yaml")) & set(runparams.known_profiles()))
         die(f"--profile = '{name}' is not one of {known}")
     own = yaml.safe_load(fp.read_text())
     P = runparams.load(name, sets, die, extra=own, ranges=OF_RANGES)
@@ -83,7 +79,7 @@ def check_bed(path, P):
     """Read and check the bed against the mesh it will get; returns (grains, meta, mesh)."""
     import numpy as np
     import pandas as pd
-    import bedio
+    from immersed import bedio
     p = Path(path)
     stem = p.with_suffix("") if p.suffix in (".parquet", ".csv", ".json") else p
     if not Path(f"{stem}.json").exists() or not (Path(f"{stem}.parquet").exists() or Path(f"{stem}.csv").exists()):
@@ -157,7 +153,7 @@ def tiled(grains, meta, tile):
 
 # ---------------------------------------------------------------- contact law
 def contact_params(P, grains, meta, theta):
-    """pairSpringSliderDashpot (b = 1) parameters closest to SPEC 2, and its mismatch.
+    """pairSpringSliderDashpot (b = 1) parameters closest to docs/physics.md section 2, and its mismatch.
 
     v1912, lengths in the case's unit ell: f_n = k_N delta - eta_N v_n with
     k_N = 4/3 sqrt(R) E*, E* = E / (2 (1 - nu^2)), R = r_A r_B / (r_A + r_B);
@@ -205,9 +201,9 @@ def contact_params(P, grains, meta, theta):
             "gamma_n_scaling": "(delta/delta_ref)^(1/4) (M/M_mean_pair)^(1/2) (k_N/kn)^(1/2)",
             "kt_at_delta_ref": kT_ref, "kt_over_kn_at_delta_ref": kT_ref / P["kn"],
             "kt_scaling": "(R/R_mean_pair)^(1/2) (delta/delta_ref)^(1/2)",
-            "kt_over_kn_spec": P["kt_over_kn"], "gamma_t": "eta_N (SPEC: %g)" % P["gamma_t"],
+            "kt_over_kn_spec": P["kt_over_kn"], "gamma_t": "eta_N (docs/physics.md section 2: %g)" % P["gamma_t"],
             "restitution_spec_linear": math.exp(-zeta * math.pi / math.sqrt(1 - zeta ** 2)) if zeta < 1 else 0.0,
-            "tangential_slip": "spring reset to 0 on Coulomb slip (SPEC: capped at mu f_n)"}
+            "tangential_slip": "spring reset to 0 on Coulomb slip (docs/physics.md section 2: capped at mu f_n)"}
 
 
 # ---------------------------------------------------------------- case writing
@@ -218,7 +214,7 @@ def body_force(P, theta):
 
 
 def bedio_json(path, obj):
-    import bedio
+    from immersed import bedio
     bedio.write_json(path, obj)
 
 
@@ -233,7 +229,7 @@ def foam_vec(v):
 def write_case(case, P, grains, meta, mesh, theta, cp, dt):
     """The OpenFOAM case in the length unit ell = cp["length_unit_m"] (mass in kg, time in s)."""
     import numpy as np
-    import foamio
+    from immersed import foamio
     ell = cp["length_unit_m"]
     sysd, const, zero = case / "system", case / "constant", case / "0"
     for f in (sysd, const, zero):
@@ -305,7 +301,7 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
         for row, (x, y, z) in zip(grains.itertuples(), xyz):
             f.write(f"{int(row.id)},{float(x)!r},{float(y)!r},{float(z)!r},{float(row.r / ell)!r},"
                     f"{int(row.fixed)},{rho_s!r}\n")
-    for f in ("Allrun", "Allclean", "setgrains.py", "tilt.py", "foamio.py"):
+    for f in ("Allrun", "Allclean", "setgrains.py", "tilt.py"):   # they import immersed.foamio
         shutil.copy(HERE / f, case / f)
     return n_end, w
 
@@ -328,7 +324,7 @@ def check_case_is_data(case):
             head = fh.read(64 << 20)
         m = CODE_DIRECTIVES.search(head)
         if m:
-            import runident
+            from immersed import runident
             runident.unreadable_checkpoint("avalanche.py", case, f"{f.relative_to(case)} holds the code directive "
                                            f"{m.group(0).decode(errors='replace')!r} (a run folder is data)")
 
@@ -349,7 +345,7 @@ def convert(case, P, grains, mesh, dt, gc, ell):
     """The case's time folders -> grains and fluid-profile frames of the raw schema."""
     import numpy as np
     import pandas as pd
-    import foamio
+    from immersed import foamio
     parcels = pd.read_csv(case / "constant" / "parcels.csv")
     ids = parcels.sort_values("origId")["id"].to_numpy()
     by_id = grains.set_index("id")
@@ -440,7 +436,7 @@ def main(argv=None):
     grains0, meta, mesh = check_bed(args.bed, P)
     if shutil.which("DPMFoam") is None or shutil.which("blockMesh") is None:
         die("DPMFoam/blockMesh not on PATH: run inside the project runtime (containers/run)")
-    import bedio
+    from immersed import bedio
     theta = math.radians(args.theta)
     grains = tiled(grains0, meta, P["tile"])
     cp = contact_params(P, grains, meta, theta)
@@ -461,7 +457,7 @@ def main(argv=None):
     resume = args.resume and (case / "constant" / "ready").exists()
     if args.resume and not resume:
         print(f"avalanche.py: nothing to resume in {case}, starting from the bed", file=sys.stderr)
-    import runident  # cases/yade/runident.py: run identity, folder lock
+    from immersed import runident  # immersed/runident.py: run identity, folder lock
     ident = runident.identity(grains, meta, P, "openfoam", args.profile, args.theta)
     runident.open_run_folder(out, case, ident, resume, die)   # one writer; every input is checked above
     for f in ("run.json",):                      # a previous run's marker of completion
@@ -491,11 +487,8 @@ def main(argv=None):
     bedio.write_table(out / "grains.parquet", g)
     bedio.write_table(out / "fluid_profiles.parquet", f)
     bedio.write_table(out / "contacts.parquet", empty_contacts())
-    try:
-        commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
-                                text=True).stdout.strip() or "unknown"
-    except OSError:
-        commit = "unknown"
+    from immersed import provenance
+    commit = provenance.code_version()
     tile = P["tile"]
     gvec = [P["g"] * math.sin(theta), 0.0, -P["g"] * math.cos(theta)]
     run = {

@@ -2,7 +2,7 @@
 
     python3 cases/openfoam/crosscheck.py --pair LBM_DIR OF_DIR [--pair ...] --out crosscheck
 
-For each pair of run folders (raw schema of SPEC 5) it plots v_x^cm(t), nu(t) and
+For each pair of run folders (raw schema of docs/physics.md section 5) it plots v_x^cm(t), nu(t) and
 p_f(0, t) (postproc.observables, identical for both backends) and writes
 <out>.png and <out>.json: per run the peak excess pressure at the base (signed value
 of largest magnitude and its time), its sign, the end values, and the trigger time
@@ -11,11 +11,8 @@ of largest magnitude and its time), its sign, the end values, and the trigger ti
 import argparse
 import json
 import math
-import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
 
 
 def summary(folder):
@@ -75,8 +72,7 @@ def main(argv=None):
     out = Path(a.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out.with_suffix(".png"), dpi=120)
-    sys.path.insert(0, str(ROOT / "cases" / "yade"))
-    import bedio
+    from immersed import bedio
     bedio.write_json(out.with_suffix(".json"), rows)
     for r in rows:
         print(json.dumps(r))

@@ -17,8 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import foamio  # noqa: E402
+from immersed import foamio
 
 
 def main(case):

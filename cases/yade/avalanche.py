@@ -1,8 +1,8 @@
-"""Immersed granular avalanche (SPEC section 5) in YADE with the project's LBM fluid.
+"""Immersed granular avalanche (docs/physics.md section 5) in YADE with the project's LBM fluid.
 
-Loads a bed (common bed format, cases/yade/bedio.py), sets the paper's linear
+Loads a bed (common bed format, immersed/bedio.py), sets the paper's linear
 spring-dashpot contact law, tilts gravity by theta at t = 0 (fluid and grains at rest)
-and runs with LBMFluidEngine to t_end, writing the raw outputs of SPEC section 5 into
+and runs with LBMFluidEngine to t_end, writing the raw outputs of docs/physics.md section 5 into
 --out: grains.parquet, contacts.parquet, fluid_profiles.parquet and, last, run.json.
 
     yade -n -x cases/yade/avalanche.py --bed BED.parquet --profile smoke --theta 26 --out DIR
@@ -10,7 +10,7 @@ and runs with LBMFluidEngine to t_end, writing the raw outputs of SPEC section 5
     ... --set t_end=0.05 --set kn=2e4     override parameters of the profile
     ... --resume                          continue from the last checkpoint in DIR
 
-Parameters: cases/yade/run_profiles/<profile>.yaml (paper = SPEC values; quick, smoke
+Parameters: immersed/profiles/run/<profile>.yaml (paper = the paper's values; quick, smoke
 = documented scalings), overridden by --set key=value. Checkpoints (scene + fluid +
 samples so far) are written every checkpoint_every simulated seconds into DIR/checkpoint/,
 at an iteration where a fluid step starts, and the run continues from what it wrote (the
@@ -18,7 +18,7 @@ scene and the fluid reloaded, as a resumed process does: loading rebuilds the co
 lists, whose order sets the order in which contact forces are summed), so a resumed run is
 bitwise identical to the uninterrupted one at the same thread count. --resume refuses
 (exit 65, one line naming what differs) a checkpoint written for another bed, backend,
-theta or physics parameter (cases/yade/runident.py: t_end, intervals
+theta or physics parameter (immersed/runident.py: t_end, intervals
 and threads may change). One process at a time writes DIR (a lock on DIR/.lock). Outputs are
 written atomically (temporary file + rename), run.json last: a folder without run.json
 (status done) is not a finished run; a run started from the bed removes an earlier attempt's
@@ -31,19 +31,16 @@ z = 0 and is the fluid's no-slip bottom; the fluid top (constant excess pressure
 z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
 Buoyancy: the fluid has no body force; the engine adds -rho_f V g to every grain.
 Before t = 0 the bed is relaxed dry and untilted under the run's contact law and the
-buoyant weight (demscene.relax: the preparation used softer contacts), then all
+buoyant weight (yadescene.relax: the preparation used softer contacts), then all
 velocities are zeroed and the clock reset.
 """
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-HERE = Path(os.path.abspath(sys.argv[0])).parent   # yade sets argv[0] to the script
-sys.path.insert(0, str(HERE))
 
 
 def die(msg):
@@ -52,30 +49,30 @@ def die(msg):
 
 
 # ---------------------------------------------------------------- parameters
-import runparams  # noqa: E402
+from immersed import runparams
 
 args = runparams.avalanche_args(__doc__, sys.argv[1:], die)
 P = runparams.load(args.profile, args.set, die)
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-import bedio  # noqa: E402
-import demscene  # noqa: E402
+from immersed import bedio, provenance
+from immersed import runsetup, yadescene
 
-bed, meta = demscene.load_bed(args.bed, die)
-demscene.check_time_step(bed, P, die)
+bed, meta = runsetup.load_bed(args.bed, die)
+runsetup.check_time_step(bed, P, die)
 
-G = demscene.run_geometry(meta, P, args.theta)
+G = runsetup.run_geometry(meta, P, args.theta)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 
 # ---------------------------------------------------------------- scene
-from yade import O, utils  # noqa: E402
-from yade import config as yade_config  # noqa: E402
-from yade import runtime as yade_runtime  # noqa: E402
+from yade import O, utils
+from yade import config as yade_config
+from yade import runtime as yade_runtime
 from yade.wrapper import *  # noqa: E402,F401,F403
 
-import runident  # noqa: E402
+from immersed import runident
 
 O.periodic = True
 out = Path(args.out)
@@ -130,9 +127,9 @@ if resume:
         if int(part.name.split(".")[1]) >= n_parts:
             part.unlink()
 else:
-    demscene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
-    # at rest under the run's contact law and buoyant weight before t = 0 (demscene.relax)
-    relax_steps, relax_ub = demscene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P)
+    yadescene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
+    # at rest under the run's contact law and buoyant weight before t = 0 (yadescene.relax)
+    relax_steps, relax_ub = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P)
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                            interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
@@ -140,7 +137,7 @@ else:
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),
-        *demscene.contact_engines(),
+        *yadescene.contact_engines(),
         fluid,
         NewtonIntegrator(damping=0.0, gravity=gvec, label="newton"),
     ]
@@ -296,15 +293,11 @@ if not resume:                        # every input checked: take the folder, cl
         shutil.rmtree(ckpt)
     runident.clear_stale_outputs(out)
     runident.write_identity(ckpt, ident)
-try:
-    commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
-                            text=True).stdout.strip() or "unknown"
-except OSError:
-    commit = "unknown"
+commit = provenance.code_version()
 
 
 def run_inputs(status):
-    """run.json without the wall times: every input in SI and the derived numbers (SPEC 5).
+    """run.json without the wall times: every input in SI and the derived numbers (docs/physics.md section 5).
     Written as checkpoint/run.json when the run starts (status "running", t_end the planned
     end, for monitor.py), and completed into run.json when it ends."""
     return {
@@ -318,7 +311,7 @@ def run_inputs(status):
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
                     "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
-                                       "(cases/yade/demscene.py relax); then all velocities zeroed and t = 0"}},
+                                       "(immersed/yadescene.py relax); then all velocities zeroed and t = 0"}},
         "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
     }
 

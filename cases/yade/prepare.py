@@ -1,4 +1,4 @@
-"""Dry preparation of the beds of the study (SPEC section 4), YADE.
+"""Dry preparation of the beds of the study (docs/physics.md section 4), YADE.
 
     yade -n -x cases/yade/prepare.py --profile quick --out results/quick/beds \
          [--nu0 0.56 0.57 ... 0.63] [--seed 1] [--set margin_d=7 ...]
@@ -31,7 +31,7 @@
    H_s is taken among those within accuracy); a bed further than `nu_tolerance` from its
    target is an error.
 
-Contact law: linear spring-dashpot (SPEC 2) = YADE ViscElMat + Law2_ScGeom_ViscElPhys_Basic,
+Contact law: linear spring-dashpot (docs/physics.md section 2) = YADE ViscElMat + Law2_ScGeom_ViscElPhys_Basic,
 per-material kn, ks, cn, cs are twice the per-contact values (YADE combines materials in
 series). Preparation is dry and quasi-static: the per-contact stiffness kn is scaled down
 from the paper's 1e6 N/m with kappa = kn / (sigma_zz d_mean) >= 1e4 checked (sigma_zz =
@@ -48,16 +48,12 @@ import argparse
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-# yade -x executes the script with __file__ = /usr/bin/yade and sys.argv[0] = the script
-_me = next((Path(p) for p in (globals().get("__file__", ""), sys.argv[0]) if p and Path(p).name == "prepare.py"), None)
-HERE = (_me.resolve().parent if _me else Path.cwd() / "cases" / "yade")
-sys.path.insert(0, str(HERE))
-import bedio  # noqa: E402
+from immersed import bedio, provenance
+from immersed.runparams import PROFILES
 
 import numpy as np  # noqa: E402
 if os.environ.get("PREP_DUMP"):   # diagnostics: dump the Python stacks and exit after PREP_DUMP s
@@ -65,7 +61,7 @@ if os.environ.get("PREP_DUMP"):   # diagnostics: dump the Python stacks and exit
     faulthandler.dump_traceback_later(int(os.environ["PREP_DUMP"]), exit=True)
 
 PROG = "prepare.py"
-PROFILE_DIR = HERE / "profiles"
+PROFILE_DIR = PROFILES / "prepare"
 PROFILE_KEYS = {  # key: (type, check, meaning)
     "L_d": (float, lambda v: 2 <= v <= 40, "cell side L / d_mean, 2..40"),
     "H_s_d": (float, lambda v: 2 <= v <= 200, "bed thickness H_s / d_mean, 2..200"),
@@ -146,13 +142,6 @@ def load_profile(name, overrides=()):
     return prof
 
 
-def code_version():
-    try:
-        p = subprocess.run(["git", "-c", "core.fsmonitor=false", "-C", str(HERE), "describe", "--always", "--dirty"],
-                           capture_output=True, text=True, timeout=30)
-        return p.stdout.strip() or "unknown"
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
 
 
 # ----------------------------------------------------------------- arguments
@@ -266,8 +255,8 @@ def gas(n_grains, z0):
 
 
 # ----------------------------------------------------------------- YADE scene
-from yade import O, utils  # noqa: E402
-from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Box_Aabb,  # noqa: E402
+from yade import O, utils
+from yade.wrapper import (ForceResetter, InsertionSortCollider, Bo1_Sphere_Aabb, Bo1_Box_Aabb,
                           InteractionLoop, Ig2_Sphere_Sphere_ScGeom, Ig2_Box_Sphere_ScGeom,
                           Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic,
                           NewtonIntegrator, ViscElMat, Sphere)
@@ -477,7 +466,7 @@ for nu0 in targets:
     beds.append((nu0,) + best[1:])
 
 # ----------------------------------------------------------------- write (atomic, all at the end)
-version = code_version()
+version = provenance.code_version()
 prep_params = {k: P[k] for k in PROFILE_KEYS}
 prep_params.update({"profile": P["name"], "overrides": list(args.set), "d_min": d_min, "d_max": d_max, "L": L, "H_s_nominal": H_s,
                     "gamma_n": gamma_n, "kt": kt, "dt": dt, "t_contact_min_pair": t_contact,

@@ -23,7 +23,7 @@ theta_r_deg, the angle Eqs. 41/42 use, is the stop angle when it was measured, e
 start angle (``theta_r_from`` says which). Dry: grains carry their full weight (the angle
 of repose of rigid frictional grains does not depend on g; the immersed runs use the
 buoyant weight). Before the first tilt the bed is relaxed, untilted, under this contact
-law (demscene.relax), so that no stored overlap kicks the grains.
+law (yadescene.relax), so that no stored overlap kicks the grains.
 
     yade -n -x cases/yade/repose.py --bed BED.parquet --profile quick --out DIR [--set repose_step_deg=0.5]
 
@@ -33,13 +33,10 @@ parameters, versions) atomically; nothing else.
 import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 from pathlib import Path
 
-HERE = Path(os.path.abspath(sys.argv[0])).parent   # yade sets argv[0] to the script
-sys.path.insert(0, str(HERE))
 
 
 def die(msg):
@@ -50,12 +47,12 @@ def die(msg):
 ap = argparse.ArgumentParser(prog="repose.py", description=__doc__,
                              formatter_class=argparse.RawDescriptionHelpFormatter)
 ap.add_argument("--bed", required=True, help="bed file (.parquet, .csv or .json of the common bed format)")
-ap.add_argument("--profile", default="smoke", help="parameter set (cases/yade/run_profiles): contact law, dt")
+ap.add_argument("--profile", default="smoke", help="parameter set (immersed/profiles/run): contact law, dt")
 ap.add_argument("--out", required=True, help="output folder (repose.json)")
 ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a parameter")
 args = ap.parse_args(sys.argv[1:])
 
-import runparams  # noqa: E402
+from immersed import runparams
 
 TILT = {"repose_start_deg": 10.0, "repose_step_deg": 1.0, "repose_max_deg": 40.0, "repose_hold_s": 0.1,
         "repose_v_flow": 0.01, "repose_stop": True, "repose_stop_overshoot_deg": 2.0,
@@ -69,23 +66,23 @@ if P["repose_max_deg"] <= P["repose_start_deg"]:
     die(f"repose_max_deg = {P['repose_max_deg']} must be > repose_start_deg = {P['repose_start_deg']}")
 
 import numpy as np  # noqa: E402
-import bedio  # noqa: E402
-import demscene  # noqa: E402
+from immersed import bedio, provenance
+from immersed import runsetup, yadescene
 
-bed, meta = demscene.load_bed(args.bed, die)
-demscene.check_time_step(bed, P, die)
+bed, meta = runsetup.load_bed(args.bed, die)
+runsetup.check_time_step(bed, P, die)
 d = meta["d_mean"]
 v_flow = P["repose_v_flow"] * math.sqrt(P["g"] * d)
 
-from yade import O  # noqa: E402
-from yade import config as yade_config  # noqa: E402
-from yade.wrapper import ForceResetter, NewtonIntegrator  # noqa: E402
+from yade import O
+from yade import config as yade_config
+from yade.wrapper import ForceResetter, NewtonIntegrator
 
-demscene.build_scene(bed, meta, P, meta["z_base"] + meta["H_s"] + 40 * d)
+yadescene.build_scene(bed, meta, P, meta["z_base"] + meta["H_s"] + 40 * d)
 newton = NewtonIntegrator(damping=0.0, gravity=(0, 0, -P["g"]))
-O.engines = [ForceResetter(), *demscene.contact_engines(), newton]
+O.engines = [ForceResetter(), *yadescene.contact_engines(), newton]
 O.dt = P["dt_dem"]
-relax_steps, relax_ub = demscene.relax(P["g"], P)   # at rest under this contact law before tilting
+relax_steps, relax_ub = yadescene.relax(P["g"], P)   # at rest under this contact law before tilting
 mobile = [b for b in O.bodies if b.dynamic]
 
 
@@ -167,11 +164,7 @@ if P["repose_stop"]:
         theta = round(theta - P["repose_step_deg"], 9)
 stop_ok = theta_stopped is not None and theta_still is not None
 
-try:
-    commit = subprocess.run(["git", "-C", str(HERE), "describe", "--always", "--dirty"], capture_output=True,
-                            text=True).stdout.strip() or "unknown"
-except OSError:
-    commit = "unknown"
+commit = provenance.code_version()
 res = {
     "status": "done", "bed": str(args.bed), "profile": args.profile, "nu_0": meta["nu_0"],
     "theta_start_deg": 0.5 * (theta_rest + theta_flow), "theta_start_err_deg": 0.5 * (theta_flow - theta_rest),

@@ -8,7 +8,6 @@ version, result) and grains.parquet (final grain states) atomically into --out.
 """
 import argparse
 import os
-import subprocess
 import sys
 import time
 
@@ -64,8 +63,7 @@ stokes = 2 / 9 * (rho_s - rho_f) * g * (d / 2) ** 2 / 0.025
 os.makedirs(args.out, exist_ok=True)
 
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade sets argv[0] to this script
-import bedio      # noqa: E402  (atomic writes of the common formats)
+from immersed import bedio, provenance  # noqa: E402  (atomic writes of the common formats; code version)
 import pandas as pd  # noqa: E402
 cols = {k: [] for k in ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]}
 for b in O.bodies:
@@ -73,10 +71,7 @@ for b in O.bodies:
     for k, v in zip(cols, [O.time, b.id, *s.pos, *s.vel, *s.angVel, b.shape.radius, bool(s.blockedDOFs)]):
         cols[k].append(v)
 bedio.write_table(os.path.join(args.out, "grains.parquet"), pd.DataFrame(cols))
-try:
-    commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
-except OSError:
-    commit = "unknown"
+commit = provenance.code_version()
 run = {"case": "smoke", "backend": "yade", "status": "done", "t_end": O.time, "dt_DEM": O.dt,
        "n_mobile": len(mob), "d_mean": d, "rho_s": rho_s, "rho_f": rho_f, "g": g,
        "wall_time_s": wall, "tau": O.engines[3].tau, "dt_LBM": O.engines[3].dtLBM,

@@ -60,7 +60,7 @@ private:
 		"time step is substeps*O.dt exactly. The hydrodynamic force and torque of the last fluid "
 		"step are added to every dynamic sphere at every DEM step in between (held constant, as "
 		"in the paper).\n\n"
-		"*Buoyancy* (SPEC section 1): the fluid carries no body force, so the pressure it computes "
+		"*Buoyancy* (docs/physics.md section 1): the fluid carries no body force, so the pressure it computes "
 		"is directly the excess pore pressure; if :yref:`LBMFluidEngine.buoyancy` is set, every "
 		"dynamic sphere receives the Archimedes force -rho V g, with g the gravity of the "
 		"scene's :yref:`NewtonIntegrator`, so that it carries its buoyant weight "
@@ -77,7 +77,7 @@ private:
 		((Real, zTop, 0.0, , "Height of the top face of the fluid [m]; zTop - zBottom must be a whole number of dx."))
 		((std::string, top, "pressure", , "Top face: ``pressure`` (constant excess pressure 0, zero tangential velocity, open to in/outflow), ``noslip``, or ``periodic`` (then :yref:`LBMFluidEngine.bottom` must be ``periodic`` too; for tests)."))
 		((std::string, bottom, "noslip", , "Bottom face: ``noslip`` or ``periodic`` (with a periodic top; for tests)."))
-		((Vector3r, fluidAccel, Vector3r::Zero(), , "Body force on the fluid as an acceleration [m/s^2] (Guo forcing). Zero in the avalanche runs (SPEC section 1); used by tests (e.g. the momentum balance through a fixed bed)."))
+		((Vector3r, fluidAccel, Vector3r::Zero(), , "Body force on the fluid as an acceleration [m/s^2] (Guo forcing). Zero in the avalanche runs (docs/physics.md section 1); used by tests (e.g. the momentum balance through a fixed bed)."))
 		((std::string, collision, "TRT", , "Collision operator: ``TRT`` or ``BGK``."))
 		((Real, magic, 3.0 / 16.0, , "TRT magic parameter Lambda [-] (3/16: wall position independent of viscosity)."))
 		((bool, interpolated, false, , "Linear interpolated bounce-back (Bouzidi-Firdaouss-Lallemand 2001) on the sphere links, mass-balanced per sphere (plugins/lbm/README.md)."))

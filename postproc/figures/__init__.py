@@ -1,4 +1,4 @@
-"""One module per figure of SPEC section 8; each make*(..., out_base) writes
+"""One module per figure of docs/physics.md section 8; each make*(..., out_base) writes
 out_base.pdf/.png/.csv (the plotted numbers, long format: panel, series, x_name, x,
 y_name, y [, extra columns]; fig04: panel, series, quantity, t, z, value) and
 returns the paths."""

@@ -59,7 +59,7 @@ def make(data, out_base: str) -> dict:
     if len(T):
         x = np.unique(T["x"].to_numpy(float))
         c.loglog(x, T["y"].max() * (x[0] / x) ** 2, "k--", lw=0.8, label=r"$\propto N^{-2}$")
-        c.axhline(0.01, color="r", lw=0.6, ls=":", label="1 % (SPEC)")
+        c.axhline(0.01, color="r", lw=0.6, ls=":", label="1 % (target)")
     c.set_xlabel(r"$N$ (nodes per wavelength)")
     c.set_ylabel(r"$|k_{LBM}/k_{exact} - 1|$ (-)")
     c.set_title("(c) Taylor-Green decay rate", fontsize=9)

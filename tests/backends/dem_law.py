@@ -1,9 +1,9 @@
-"""The linear spring-dashpot law of SPEC section 2 (per-contact values, no tension) and the
+"""The linear spring-dashpot law of docs/physics.md section 2 (per-contact values, no tension) and the
 analytic results the DEM-only backend checks compare to. Shared by the YADE script and
 the LIGGGHTS inputs of this folder."""
 import math
 
-# smoke-profile law (cases/yade/run_profiles/smoke.yaml), paper grain size and density
+# smoke-profile law (immersed/profiles/run/smoke.yaml), paper grain size and density
 KN, GAMMA_N, KT, GAMMA_T, MU = 1.0e4, 0.057, 0.8e4, 0.0, 0.4
 D, RHO_S, G = 6.9e-4, 2600.0, 9.81
 MASS = RHO_S * math.pi / 6 * D**3
@@ -11,7 +11,7 @@ MASS = RHO_S * math.pi / 6 * D**3
 
 def head_on(m_eff, kn=KN, gamma_n=GAMMA_N):
     """Contact duration [s] and restitution [-] of a head-on collision of the linear
-    spring-dashpot with the force clamped at zero (no tension, SPEC section 2):
+    spring-dashpot with the force clamped at zero (no tension, docs/physics.md section 2):
     delta(t) = v0/w e^{-b t} sin(w t), b = gamma/(2 m), w = sqrt(k/m - b^2), until the
     force k delta + gamma delta' reaches zero at tan(w t_f) = -2 b w / (w0^2 - 2 b^2); the
     grains then part at the constant velocity delta'(t_f) and the overlap closes at

@@ -1,6 +1,6 @@
 """DEM-only checks, the same inputs in both backends (issue 6): YADE with ViscElMat as
 cases/yade/avalanche.py sets it, LIGGGHTS with pair gran hooke/stiffness, absolute damping,
-tangential history, friction 0.4, limitForce (no tension: SPEC section 2, as YADE's law).
+tangential history, friction 0.4, limitForce (no tension: docs/physics.md section 2, as YADE's law).
 1. Head-on collision of two equal grains: contact duration and restitution against the
    analytic clamped linear spring-dashpot for the reduced mass m/2 (dem_law.head_on),
    both within 1%. dt = 1e-8 s resolves the ~19 us contact in ~1900 steps (the counted
@@ -9,16 +9,15 @@ tangential history, friction 0.4, limitForce (no tension: SPEC section 2, as YAD
    v0^2/(2 mu g) (Coulomb), both within 1%. The tangential spring adds at most
    mu m g / kt = 2e-10 m of elastic travel; dt = 1e-6 s (the smoke DEM step)."""
 import json
+import os
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-import dem_law as L  # noqa: E402
+import dem_law as L
 
 BIN = HERE.parents[1] / "build" / "bin" / "liggghts-lbm"
 V0_COLL, V0_SLIDE = 0.1, 0.05
@@ -55,8 +54,10 @@ def liggghts(text, tmp_path):
 
 
 def yade(case, v0):
+    # this folder first on the script's PYTHONPATH: YADE does not put a script's folder on sys.path
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")]))
     p = subprocess.run(["yade", "-n", "-x", str(HERE / "yade_dem.py"), case, str(v0)], capture_output=True, text=True,
-                       errors="replace", timeout=600)
+                       errors="replace", timeout=600, env=env)
     lines = [l for l in p.stdout.splitlines() if l.startswith("RESULT ")]
     assert p.returncode == 0 and lines, p.stdout[-3000:] + p.stderr[-3000:]
     return json.loads(lines[-1][7:])

@@ -3,12 +3,10 @@ ViscElMat as cases/yade/avalanche.py sets it (per-material values doubled: YADE 
 them in series). CASE = collision | sliding. Prints RESULT {json}."""
 import json
 import math
-import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
-import dem_law as L  # noqa: E402
-from yade import O, utils  # noqa: E402
+import dem_law as L  # noqa: E402  (this folder: the test puts it on PYTHONPATH)
+from yade import O, utils
 from yade.wrapper import *  # noqa: E402,F401,F403
 
 case = sys.argv[1]

@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import bedio
-from bed_from_run import snapshot_bed
+from immersed import bedio
+from immersed.bed_from_run import snapshot_bed
 from test_bedio import make_bed
 
 SCRIPT = str(Path(__file__).resolve().parents[2] / "cases" / "yade" / "bed_from_run.py")

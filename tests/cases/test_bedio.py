@@ -1,4 +1,4 @@
-"""Unit tests of cases/yade/bedio.py: exact sphere-slab volumes, bed packing fraction,
+"""Unit tests of immersed/bedio.py: exact sphere-slab volumes, bed packing fraction,
 bed round trip and atomic writes."""
 import json
 import math
@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import bedio
+from immersed import bedio
 
 
 def sphere(r):

@@ -14,11 +14,10 @@ import pandas as pd
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
-from postproc import schema, synthetic  # noqa: E402
-from postproc.run_summary import analyse  # noqa: E402
+from postproc import schema, synthetic
+from postproc.run_summary import analyse
 
-import monitor  # noqa: E402
+from postproc import monitor
 
 SCRIPT = str(ROOT / "cases" / "yade" / "monitor.py")
 

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-import packing
-import permeability as perm
+from immersed import packing
+from immersed import permeability as perm
 
 
 @pytest.mark.parametrize("phi", [0.55, 0.63])

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import bedio
+from immersed import bedio
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "cases" / "yade" / "prepare.py"

@@ -17,7 +17,7 @@ import math
 import subprocess
 from pathlib import Path
 
-import bedio
+from immersed import bedio
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -1,9 +1,9 @@
-"""cases/yade/runparams.py: --set values are checked, not trusted (one line naming the
+"""immersed/runparams.py: --set values are checked, not trusted (one line naming the
 parameter, exit 2): non-finite numbers (1e400 parses to inf), booleans other than true/false,
 non-integer thread counts; the range check refuses inf even where the upper bound is inf."""
 import pytest
 
-import runparams
+from immersed import runparams
 
 
 class Died(Exception):
@@ -41,10 +41,8 @@ def test_good_values():
 def test_range_refuses_inf_in_a_profile_value(tmp_path, monkeypatch):
     """A profile file holding .inf (YAML's infinity) for a parameter whose upper bound is inf:
     refused by the range check, not accepted as 'inf <= inf'."""
-    from pathlib import Path
-    src = Path(runparams.__file__).parent / "run_profiles" / "smoke.yaml"
-    (tmp_path / "run_profiles").mkdir()
-    (tmp_path / "run_profiles" / "inf.yaml").write_text(src.read_text() + "\nkn: .inf\n")
-    monkeypatch.setattr(runparams, "HERE", tmp_path)
+    src = runparams.RUN_PROFILES / "smoke.yaml"
+    (tmp_path / "inf.yaml").write_text(src.read_text() + "\nkn: .inf\n")
+    monkeypatch.setattr(runparams, "RUN_PROFILES", tmp_path)
     with pytest.raises(Died, match=r"kn = inf must be in"):
         runparams.load("inf", [], die)

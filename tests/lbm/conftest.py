@@ -4,18 +4,12 @@ The module under test is found ONLY through ``import lbmcore`` (PYTHONPATH is se
 harness). If it cannot be imported, collection fails with an error on purpose: CI must
 never skip the solver's tests silently.
 """
-import os
-import sys
 
 import lbmcore  # noqa: F401  -- must fail loudly if missing
-
-sys.path.insert(0, os.path.dirname(__file__))
-
 
 def pytest_configure(config):
     # the lead registers `slow` at top level; registering again here is harmless
     config.addinivalue_line("markers", "slow: long validation variants (not in the fast CI set)")
-
 
 def pytest_report_header(config):
     return (f"lbmcore {lbmcore.__file__}: populations {lbmcore.population_storage}, "

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, params, ROUNDOFF
+from immersed.lbmcases import DT, DX, params, ROUNDOFF
 
 
 def test_layout_alternates_and_fields_read_back():

@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, params, poiseuille_channel, ROUNDOFF, SINGLE
+from immersed.lbmcases import DT, DX, RHO, params, poiseuille_channel, ROUNDOFF, SINGLE
 
 
 def poiseuille_error(tau, nz, collision, g_lat=1e-5):
     """Max |u - u_exact| / max(u_exact) of the steady force-driven channel
-    (lbm_helpers.poiseuille_channel, also Fig. S3's)."""
+    (lbmcases.poiseuille_channel, also Fig. S3's)."""
     _, u, exact = poiseuille_channel(nz, tau, collision, g_lat)
     # no transverse flow beyond round-off
     assert np.max(np.abs(u[..., 1:])) < 1e-11 * ROUNDOFF * np.max(np.abs(u[..., 0]))

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, params
+from immersed.lbmcases import DT, DX, params
 
 
 def make():

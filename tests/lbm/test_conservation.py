@@ -2,7 +2,7 @@
 import numpy as np
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, params, ROUNDOFF
+from immersed.lbmcases import DT, DX, RHO, params, ROUNDOFF
 
 
 def test_mass_conserved_closed_box():

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DX, RHO, params
+from immersed.lbmcases import DX, RHO, params
 
 
 @pytest.mark.parametrize("bfl", [True, False])

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, ROUNDOFF, params
+from immersed.lbmcases import DT, DX, ROUNDOFF, params
 
 
 def _run(separate, top):

@@ -1,4 +1,4 @@
-"""Every guard of SPEC section 3: bad value in -> exception naming the parameter/range,
+"""Every guard of docs/physics.md section 3: bad value in -> exception naming the parameter/range,
 and nothing written (no file in the working directory; a failed step is not counted and the
 fluid refuses to continue)."""
 import os
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, eta_for_tau, params
+from immersed.lbmcases import DT, DX, RHO, eta_for_tau, params
 
 
 @pytest.fixture

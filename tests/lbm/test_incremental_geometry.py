@@ -6,7 +6,7 @@ forces of that step alone: average_forces off)."""
 import numpy as np
 
 import lbmcore
-from lbm_helpers import DT, DX, params
+from immersed.lbmcases import DT, DX, params
 
 
 def _fresh(shape, faces, pos, r, vel, om):

@@ -18,8 +18,7 @@ CASE = r"""
 import json, sys
 import numpy as np
 import lbmcore
-sys.path.insert(0, %(here)r)
-from lbm_helpers import DT, DX, params
+from immersed.lbmcases import DT, DX, params
 f = lbmcore.Fluid(params((13, 10, 12), 0.8, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()},
                          body_accel=[2e-4 * DX / DT ** 2, 0.0, 0.0], interpolated_bb=True))
 pos = np.array([[4.3, 5.1, 4.2], [9.6, 4.4, 7.7]]) * DX
@@ -35,7 +34,7 @@ print(json.dumps({"isa": lbmcore.kernel_isa(), "u": f.velocity_field().ravel().t
 
 def _run(isa):
     env = dict(os.environ, LBM_ISA=isa, OMP_NUM_THREADS="1")
-    out = subprocess.run([sys.executable, "-c", CASE % {"here": os.path.dirname(__file__)}], env=env,
+    out = subprocess.run([sys.executable, "-c", CASE], env=env,
                          capture_output=True, text=True, timeout=300)
     return out
 

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, RHO, fixed_sphere_drag, params
+from immersed.lbmcases import DT, DX, RHO, fixed_sphere_drag, params
 
 
 def fluid_mean(f, axis):
@@ -38,7 +38,7 @@ def test_galilean_translating_vs_fixed(bfl):
                 Us.append(fluid_mean(fb, 0))
     FB, UB = np.mean(Fs), np.mean(Us) - V
     assert abs(np.mean(Us)) < 0.05 * abs(V)  # the fluid is indeed (nearly) at rest
-    # SPEC: same drag within 2 % (measured 0.1 % BFL, 0.3 % bounce-back)
+    # target: same drag within 2 % (measured 0.1 % BFL, 0.3 % bounce-back)
     assert abs((FB / UB) / (FA / UA) - 1) < 0.02, (FA, UA, FB, UB)
 
 
@@ -77,7 +77,7 @@ def test_settling_sphere_terminal_velocity():
     U_rel = np.mean(rel)
     expected = -W / R
     assert f.max_mach_seen() < 0.1
-    # SPEC: within 3 %
+    # target: within 3 %
     assert abs(U_rel / expected - 1) < 0.03, (U_rel, expected)
 
 

@@ -11,7 +11,7 @@ The full error table is produced by bench/drag_table.py (see NOTES-issue3.md).""
 import numpy as np
 import pytest
 
-from lbm_helpers import K_sangani_acrivos, fixed_sphere_drag
+from immersed.lbmcases import K_sangani_acrivos, fixed_sphere_drag
 
 
 def test_series_coefficients_against_zick_homsy():
@@ -22,7 +22,7 @@ def test_series_coefficients_against_zick_homsy():
 
 
 @pytest.mark.parametrize("a,L,bfl,tol", [
-    # interpolated bounce-back, a/dx = 6: SPEC target 3 % (measured -2.5 % at c = 0.098)
+    # interpolated bounce-back, a/dx = 6: target 3 % (measured -2.5 % at c = 0.098)
     (6, 21, True, 0.03),
     # a/dx = 4 with BFL: the O((dx/a)^2) error is ~(6/4)^2 larger than at a = 6 in principle;
     # measured -2.1 % (c = 0.098) and -1.4 % (c = 0.034): allow 4 %
@@ -53,4 +53,4 @@ _TAU16 = pytest.param(6, 21, 1.6, marks=pytest.mark.xfail(strict=True, reason="B
 def test_drag_fixed_sphere_slow(a, L, tau):
     r = fixed_sphere_drag(a, L, True, tau=tau)
     assert r["c"] <= 0.1
-    assert abs(r["err"]) < 0.03, r  # SPEC target: 3 % at a/dx >= 6 with BFL
+    assert abs(r["err"]) < 0.03, r  # target 3 % at a/dx >= 6 with BFL

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import lbmcore
-from lbm_helpers import DT, DX, params, run_to_steady, ROUNDOFF
+from immersed.lbmcases import DT, DX, params, run_to_steady, ROUNDOFF
 
 
 def spin_torque_error(a, L, bfl, tau=1.0):

@@ -78,7 +78,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     assert 0 < state["step"] < 6000, "no checkpoint before the kill"
     assert not (b / "run.json").exists()
     # the checkpoint of another run (here: another friction coefficient) is refused with one
-    # line and exit status 65 (cases/yade/runident.py), and left as it was
+    # line and exit status 65 (immersed/runident.py), and left as it was
     p = run(bed, b, *ck, "--resume", "--set", "mu_s=0.3")
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
     assert p.returncode == 65 and len(errs) == 1 and "mu_s" in errs[0], p.stderr[-2000:]

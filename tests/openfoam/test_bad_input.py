@@ -2,7 +2,7 @@
 naming the problem, non-zero exit, nothing written."""
 import pytest
 
-from conftest import D, avalanche, error_lines, write_bed
+from of_helpers import D, avalanche, error_lines, write_bed
 
 
 @pytest.fixture

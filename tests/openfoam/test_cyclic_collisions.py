@@ -9,7 +9,7 @@ sideways at all (gravity is along -z, theta = 0).
 import numpy as np
 import pandas as pd
 
-from conftest import D, avalanche, needs_openfoam, write_bed
+from of_helpers import D, avalanche, needs_openfoam, write_bed
 
 
 def test_pairs_repel_across_cyclic_faces(tmp_path):

@@ -1,4 +1,4 @@
-"""SPEC 2's two-grain head-on check for the OpenFOAM contact law (pairSpringSliderDashpot,
+"""docs/physics.md section 2's two-grain head-on check for the OpenFOAM contact law (pairSpringSliderDashpot,
 b = 1, parameters from the driver): contact duration and restitution of two mean grains
 against the linear spring-dashpot values for their reduced mass. v1912's damping is
 eta_N = alpha sqrt(M k_N) delta^(1/4), matched to gamma_n at delta_ref; the impact speed
@@ -7,14 +7,12 @@ import csv
 import json
 import math
 import subprocess
-import sys
 
 import numpy as np
 
-from conftest import D, ROOT, avalanche, needs_openfoam, write_bed
+from of_helpers import D, ROOT, avalanche, needs_openfoam, write_bed
 
-sys.path.insert(0, str(ROOT / "cases" / "openfoam"))
-import foamio  # noqa: E402
+from immersed import foamio
 
 
 def test_head_on_pair(tmp_path):
@@ -66,7 +64,7 @@ def test_head_on_pair(tmp_path):
     assert len(touching) > 5, "the grains never touched"
     t_contact = touching.max() - touching.min() + 2 * dt           # sampled every 2 steps
     e = (u2[-1] - u1[-1]) / v_rel                                  # separation / approach speed
-    # linear spring-dashpot, reduced mass M (SPEC 2)
+    # linear spring-dashpot, reduced mass M (docs/physics.md section 2)
     w0 = math.sqrt(kn / M)
     zeta = gam / (2 * math.sqrt(kn * M))
     t_lin = math.pi / (w0 * math.sqrt(1 - zeta ** 2))

@@ -1,7 +1,7 @@
 """cases/openfoam/avalanche.py --resume: what the earlier process left in the case is data.
 OpenFOAM compiles and runs #codeStream / coded boundary conditions and loads `libs`; a
 directive planted in a time folder must be refused (one line, exit 65) before OpenFOAM runs."""
-from conftest import D, avalanche, error_lines, needs_openfoam, write_bed
+from of_helpers import D, avalanche, error_lines, needs_openfoam, write_bed
 
 
 def test_planted_code_directive_refused(tmp_path):

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import D, avalanche, load, needs_openfoam, sigma_zz_base, write_bed
+from of_helpers import D, avalanche, load, needs_openfoam, sigma_zz_base, write_bed
 
 T_QUIET = 3e-3     # [s] 12000 steps of 2.5e-7 s (~1-2 min on one core)
 

@@ -361,7 +361,7 @@ def test_figS3_validation_sheet(tmp_path):
     assert abs(figS3.order(bgk["x"], bgk["y"]) - 2.0) < 0.15 and (bgk["y"] > 1e-3).all()
     assert (E[E.series.str.startswith("TRT")]["y"] < 1e-11).all()      # TRT: exact parabola
     T = df[df.case == "tgv_error"]
-    assert (T["y"] < 0.01).all()                                        # SPEC: 1 %
+    assert (T["y"] < 0.01).all()                                        # target: 1 %
     for _, g in T.groupby("series"):
         assert abs(figS3.order(g["x"], g["y"]) - 2.0) < 0.3
     D = df[df.case == "sphere_drag"]

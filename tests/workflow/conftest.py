@@ -1,15 +1,5 @@
-"""tests/workflow: makes wf_helpers (and workflow/scripts) importable; skips the folder
-where snakemake is not installed (outside the runtime)."""
-import os
-import sys
-
+"""tests/workflow: skips the folder where snakemake is not installed (outside the runtime)."""
 import pytest
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
-for p in (HERE, ROOT, os.path.join(ROOT, "workflow", "scripts")):
-    if p not in sys.path:
-        sys.path.insert(0, p)
 
 collect_ignore = []
 try:

@@ -7,7 +7,7 @@ import yaml
 
 from wf_helpers import ROOT, config_of, job_counts, make_tree, snakemake
 
-import wfutil
+from immersed import wfutil
 
 
 @pytest.fixture

@@ -10,7 +10,7 @@ import pytest
 
 from wf_helpers import config_of, job_counts, make_tree, snakemake, write_synthetic_results
 
-import wfutil
+from immersed import wfutil
 
 CFG = "workflow/config/quick.yaml"
 

@@ -7,7 +7,7 @@ import sys
 
 from wf_helpers import job_counts, make_tree, snakemake
 
-import run_backend
+from immersed import run_backend
 
 FAKE = r'''
 import json, os, sys
@@ -102,7 +102,7 @@ json.dump({"status": "done"}, open(os.path.join(out, "run.json"), "w"))
 
 def test_a_checkpoint_of_another_run_is_not_resumed(tmp_path):
     """The driver refuses a checkpoint of another run with exit status 65 (another bed, theta
-    or physics parameter: cases/yade/runident.py); run_backend then starts the run from the
+    or physics parameter: immersed/runident.py); run_backend then starts the run from the
     bed instead of failing or, worse, finishing the old run under the new name. Any other
     failure of a resumed run is reported as it is (no retry)."""
     out = tmp_path / "run"

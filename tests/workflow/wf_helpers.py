@@ -1,5 +1,5 @@
 """Helpers of the workflow tests (imported by the tests as wf_helpers): a scratch checkout (symlinks to the Snakefile,
-workflow/, postproc/, cases/ of this checkout; results/, logs/, .snakemake/ private)
+workflow/, postproc/, cases/, immersed/ of this checkout; results/, logs/, .snakemake/ private)
 and a runner for snakemake in it. Everything here is fast: dry runs, and the
 downstream stages on synthetic runs (postproc.synthetic)."""
 import json
@@ -8,11 +8,8 @@ import subprocess
 import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-if ROOT not in sys.path:
-    sys.path.insert(0, ROOT)
-sys.path.insert(0, os.path.join(ROOT, "workflow", "scripts"))
 
-LINKED = ("Snakefile", "workflow", "postproc", "cases")
+LINKED = ("Snakefile", "workflow", "postproc", "cases", "immersed")
 
 
 def make_tree(path):
@@ -65,7 +62,7 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
     """Beds (+ removal curve) and synthetic run folders (raw schema) of every run of
     `config`, with mtimes beds < runs, as if the prepare and run rules had run. Dense
     beds creep at the rate that makes <R> follow Eq. 42 with synthetic.EQ42_TRUTH."""
-    import wfutil
+    from immersed import wfutil
     from postproc import synthetic
     prof = config["profile"]
     bdir = os.path.join(tree, "results", prof, "beds")

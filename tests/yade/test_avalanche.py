@@ -23,8 +23,7 @@ def bed(tmp_path_factory):
     a 4 x 4 base layer of fixed grains on the floor, 4 x 4 x 5 mobile grains above it on
     a simple cubic lattice with 2 % gaps, L = 4 d."""
     import sys
-    sys.path.insert(0, str(REPO / "cases" / "yade"))
-    import bedio
+    from immersed import bedio
     d = 6.9e-4
     L = 4 * d
     rows = []
@@ -92,7 +91,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     state = json.loads((b / "checkpoint" / "state.json").read_text())
     assert (b / "checkpoint" / state["scene"]).exists() and 0 < state["t"] < 0.012, "no checkpoint before the kill"
     assert not (b / "run.json").exists()
-    # a checkpoint is resumed only by the run that wrote it (cases/yade/runident.py): another
+    # a checkpoint is resumed only by the run that wrote it (immersed/runident.py): another
     # physics parameter, or another theta, is refused with one line and exit status 65 (the
     # workflow then starts from the bed); the checkpoint is left as it was
     for extra, name in ((["--set", "eta=0.03"], "eta"), (["--theta", "27"], "theta_deg")):
@@ -154,8 +153,7 @@ def test_missing_bed_and_overlap(bed, tmp_path):
     p = run(tmp_path / "nope.parquet", tmp_path / "run")
     assert p.returncode != 0 and "no such bed file" in p.stderr and not (tmp_path / "run").exists()
     import sys
-    sys.path.insert(0, str(REPO / "cases" / "yade"))
-    import bedio
+    from immersed import bedio
     g, meta = bedio.read_bed(bed)
     g = g.copy()
     fixed = g[g.fixed].iloc[0]
@@ -172,8 +170,7 @@ def test_heavily_overlapping_grains_refused(bed, tmp_path):
     # two mobile grains nearly on top of each other (a corrupted or hand-edited bed): refused
     # in one line before YADE builds the scene, nothing written
     import sys
-    sys.path.insert(0, str(REPO / "cases" / "yade"))
-    import bedio
+    from immersed import bedio
     g, meta = bedio.read_bed(bed)
     g = g.copy()
     mob = g.index[~g.fixed]
@@ -257,8 +254,7 @@ def test_bed_json_that_is_not_its_grains_refused(bed, tmp_path):
     # a json claiming a cell twice as wide (its grains then fill a quarter of it), or the nu_0
     # of another bed: the run would describe a bed that is not the one simulated
     import sys
-    sys.path.insert(0, str(REPO / "cases" / "yade"))
-    import bedio
+    from immersed import bedio
     g, meta = bedio.read_bed(bed)
     for change in ({"nu_0": meta["nu_0"] + 0.01}, {"L_x": 2 * meta["L_x"], "L_y": 2 * meta["L_y"]}):
         bedio.write_bed(tmp_path, "lie", g, {**meta, **change})

@@ -6,10 +6,8 @@ import sys
 
 from yade import O
 from yade.wrapper import *  # noqa
-import os
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade sets argv[0] to the script
-import yade_scenes  # noqa: E402
+import yade_scenes  # noqa: E402  (this folder: tests/yade/conftest.py puts it on PYTHONPATH)
 
 dx, rho_f, eta = 1e-4, 1000.0, 0.025
 n = 16

@@ -10,8 +10,7 @@ from yade import O
 from yade.wrapper import *  # noqa
 import os
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))   # yade sets argv[0] to the script
-import yade_scenes  # noqa: E402
+import yade_scenes  # noqa: E402  (this folder: tests/yade/conftest.py puts it on PYTHONPATH)
 
 dx, rho_f, eta, n = 1e-4, 1000.0, 0.025, 40   # 40^3 nodes: above the core's parallel threshold
 dt_lbm = 0.5 * rho_f * dx * dx / (3 * eta)     # tau = 1

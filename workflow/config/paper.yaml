@@ -1,5 +1,5 @@
-# paper: the grid of SPEC 5 / Mutabaruka et al. 2014 at paper size
-# (cases/yade/profiles/paper.yaml): nu0 0.56..0.63 at 26 deg, dense 0.60..0.63 also
+# paper: the grid of docs/physics.md section 5 / Mutabaruka et al. 2014 at paper size
+# (immersed/profiles/prepare/paper.yaml): nu0 0.56..0.63 at 26 deg, dense 0.60..0.63 also
 # at 24 and 28 deg = 16 runs per backend. theta_r from dry tilting tests (repose.py).
 profile: paper
 backends: [yade]

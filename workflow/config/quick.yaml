@@ -1,5 +1,5 @@
 # quick: the README demo. Every figure from a reduced grid (3 angles so that the
-# theta fits, Eqs. 41/42, have something to fit); cases/yade/profiles/quick.yaml sizes it.
+# theta fits, Eqs. 41/42, have something to fit); immersed/profiles/prepare/quick.yaml sizes it.
 profile: quick
 backends: [yade]
 grid:

@@ -1,4 +1,4 @@
-# smoke: CI. Tiny beds (cases/yade/profiles/smoke.yaml: L = 4 d, H_s = 6 d), two runs
+# smoke: CI. Tiny beds (immersed/profiles/prepare/smoke.yaml: L = 4 d, H_s = 6 d), two runs
 # at 26 deg and the dense one at 28 deg too (two angles: Eqs. 41/42, Fig. 21), per backend;
 # everything should fit in <= 10 min on 2 cores. NOT physics.
 profile: smoke

@@ -1,11 +1,6 @@
 # Per-run analysis (postproc observables): key numbers (JSON) and the time series (CSV).
 
 
-def run_inputs(backend, nu0, theta):
-    d = wfutil.run_dir(PROFILE, backend, nu0, theta)
-    return [f"{d}/{f}" for f in wfutil.RUN_FILES]
-
-
 rule analyse_run:
     input:
         lambda wc: run_inputs(wc.backend, wc.nu0, wc.theta),

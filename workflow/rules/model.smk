@@ -1,4 +1,4 @@
-# Fitted constants of the continuum model (SPEC 7) per backend, from the per-run
+# Fitted constants of the continuum model (docs/physics.md section 7) per backend, from the per-run
 # analysis: a, nu*, mu*(theta), s, theta_r, mean failure strain, loose/dense transition.
 
 

@@ -1,4 +1,4 @@
-# Dry bed preparation (SPEC 4): ONE YADE job per profile writes every bed of the grid
+# Dry bed preparation (docs/physics.md section 4): ONE YADE job per profile writes every bed of the grid
 # (the beds are states of the same removal sequence) and the removal curve (Fig. 2).
 # The beds are backend independent: results/{profile}/beds/.
 
@@ -12,6 +12,7 @@ rule prepare:
         nu0=" ".join(wfutil.beds(config)),
         seed=config["seed"],
         out=lambda wc, output: os.path.dirname(output.curve),
+        profile=prepare_parameters,     # the preparation profile's values: a change re-prepares
     log:
         "logs/{profile}/prepare.log",
     threads: res("prepare", "threads", 1)
@@ -23,7 +24,7 @@ rule prepare:
         " --out {params.out} --nu0 {params.nu0} --seed {params.seed} > {log} 2>&1"
 
 
-# Angle of repose theta_r of a bed by a dry tilting test (SPEC 7, Eq. 41), optional
+# Angle of repose theta_r of a bed by a dry tilting test (docs/physics.md section 7, Eq. 41), optional
 # (config repose.enabled); without it theta_r is fitted (model rule).
 rule repose:
     input:
@@ -31,6 +32,7 @@ rule repose:
     output:
         "results/{profile}/repose/nu{nu0}/repose.json",
     params:
+        physics=repose_parameters,      # the YADE run profile's values (contact law, time step)
     log:
         "logs/{profile}/repose/nu{nu0}.log",
     threads: res("repose", "threads", 1)

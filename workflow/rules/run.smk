@@ -1,6 +1,6 @@
-# One avalanche run per (backend, nu0, theta) (SPEC 5). The YADE executable is $IMMERSED_YADE
+# One avalanche run per (backend, nu0, theta) (docs/physics.md section 5). The YADE executable is $IMMERSED_YADE
 # (default yade), read at run time so that changing it never invalidates finished runs. The backend script checkpoints
-# itself; workflow/scripts/run_backend.py passes --resume when a checkpoint is in the
+# itself; immersed/run_backend.py passes --resume when a checkpoint is in the
 # run folder and checks that run.json (written last) says status "done". A finished
 # run is never recomputed: its declared outputs exist and are newer than its bed.
 # Only the four schema files are declared outputs, so the checkpoints (and VTK
@@ -15,6 +15,7 @@ rule run:
         expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RUN_FILES),
     params:
         out=lambda wc, output: os.path.dirname(output[0]),
+        physics=run_parameters,         # the run profile's values: a change reruns these runs
     log:
         "logs/{profile}/{backend}/nu{nu0}_th{theta}.log",
     threads: res("run", "threads", 1)
@@ -22,6 +23,6 @@ rule run:
         mem_mb=res("run", "mem_mb", 8000),
         runtime=res("run", "runtime", 1440),
     shell:
-        "OMP_NUM_THREADS={threads} python workflow/scripts/run_backend.py --backend {wildcards.backend}"
+        "OMP_NUM_THREADS={threads} python -m immersed.run_backend --backend {wildcards.backend}"
         " --bed {input.bed} --profile {wildcards.profile} --theta {wildcards.theta}"
         " --out {params.out} > {log} 2>&1"

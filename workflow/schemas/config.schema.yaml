@@ -3,7 +3,7 @@ title: configuration of the immersed-avalanches workflow
 description: >
   Validated by the Snakefile (snakemake.utils.validate, which also fills the defaults
   below). Every value that fails carries an `x-message` that the workflow prints
-  together with the config path (workflow/scripts/wfutil.py: validate_config).
+  together with the config path (immersed/wfutil.py: validate_config).
 type: object
 additionalProperties: false
 x-message: "unknown top-level key (allowed: the properties of workflow/schemas/config.schema.yaml)"

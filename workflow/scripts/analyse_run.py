@@ -1,14 +1,12 @@
 """Rule analyse_run: key numbers (JSON) and time series (CSV) of one run, computed by
 postproc exactly as the figures compute them (postproc.run_summary.summary: regime,
 fails, t_trig, t_fail, tan psi+, <R>, t_c, Eq. 23 check, I_max, ...)."""
-import sys
 
-sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
-import wfutil  # noqa: E402
+from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
-from postproc import failure, run_summary, schema  # noqa: E402
+from postproc import failure, run_summary, schema
 
 smk = snakemake  # noqa: F821
 run = schema.load_run(smk.params.run_dir)

@@ -5,16 +5,14 @@ grid) is also a labelled placeholder (status "error", the exception in the log a
 the .json); with figure_errors = fail the job fails."""
 import json
 import os
-import sys
 import traceback
 
-sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
-import wfutil  # noqa: E402
+from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
-import placeholder  # noqa: E402
-from postproc.figures import FIGURES as PP  # noqa: E402
+from postproc.figures import placeholder
+from postproc.figures import FIGURES as PP
 
 smk = snakemake  # noqa: F821
 os.environ.setdefault("OMP_NUM_THREADS", str(smk.threads))   # S3 runs lbmcore (OpenMP) here

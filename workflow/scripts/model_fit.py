@@ -1,4 +1,4 @@
-"""Rule model_fit: the fitted constants of the continuum model (SPEC 7) of one backend,
+"""Rule model_fit: the fitted constants of the continuum model (docs/physics.md section 7) of one backend,
 from the per-run analysis JSONs (+ the dry tilting tests when enabled). The fits and their
 sequence are postproc.model_constants.fit_constants (shared with the figures): a, nu* (Eq. 13),
 mu*(theta) and ab (Eq. 28), s, mu*_r, theta_r (Eq. 41), theta_r_fit, eps_zx_trig_mean,
@@ -6,16 +6,14 @@ nu_transition; each {value, err, n, method, note}, null with a note where the gr
 support it (e.g. one angle only -> no s, theta_r).
 """
 import json
-import sys
 
-sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
-import wfutil  # noqa: E402
+from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
 import pandas as pd  # noqa: E402
 
-from postproc.model_constants import fit_constants  # noqa: E402
+from postproc.model_constants import fit_constants
 
 smk = snakemake  # noqa: F821
 runs = [json.load(open(p)) for p in smk.input.runs]

@@ -2,15 +2,13 @@
 key numbers of every run, and every figure (image, PDF, data, status)."""
 import json
 import os
-import sys
 
-sys.path.insert(0, snakemake.scriptdir)  # noqa: F821
-import wfutil  # noqa: E402
+from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
-from postproc import paper  # noqa: E402
-from postproc.paper import PAPER  # noqa: E402
+from postproc import paper
+from postproc.paper import PAPER
 
 smk = snakemake  # noqa: F821
 cfg = smk.config

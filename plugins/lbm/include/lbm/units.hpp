@@ -13,7 +13,7 @@ class Units {
   double dt() const { return dt_; }
   double rho() const { return rho_; }
 
-  // Relaxation time from the dynamic viscosity eta [Pa s] (SPEC Eq. A19).
+  // Relaxation time from the dynamic viscosity eta [Pa s] (the paper's Eq. A19).
   double tau_from_eta(double eta) const { return 3.0 * eta * dt_ / (rho_ * dx_ * dx_) + 0.5; }
   double nu_lattice_from_eta(double eta) const { return eta / rho_ * dt_ / (dx_ * dx_); }
 

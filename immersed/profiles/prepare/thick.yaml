@@ -1,16 +1,18 @@
-# quick: a small bed for development runs (all beds 0.56..0.63 in ~5-10 min on one core).
-# L = 5 d, H_s = 12 d: one grain is a step of ~0.0018 in nu; H_s is tuned by up to
-# 0.5 d per bed to hit nu_0 within 0.001. Wall effects of the base are ~2x the paper's.
+# thick: the quick cross-section (L = 5 d) at the paper's bed thickness (H_s = 25 d), for the dense
+# creep-then-failure question (thin beds have a higher onset angle). Default: the dense beds; a loose
+# bed by --nu0 0.57 (97 removals, 612 s).
+# One grain is a step of ~0.0009 in nu. kn raised to keep kappa >= 1e4 at this thickness.
+
 L_d: 5.0              # cell side L / d_mean (square section, periodic x, y)
-H_s_d: 12.0           # nominal bed thickness above z_base, / d_mean
+H_s_d: 25.0           # nominal bed thickness above z_base, / d_mean (paper: ~25)
 H_s_tol_d: 0.5        # H_s may move by this much (in d) per bed to hit nu_0
 margin_d: 4.0         # packing height dropped above z_base + H_s (room for compaction)
-d_mean: 6.9e-4        # [m] SPEC 1
+d_mean: 6.9e-4        # [m] docs/physics.md section 1
 d_ratio: 1.33         # d_max / d_min, diameters uniform in [d_min, d_max]
 rho_s: 2600.0         # [kg/m3]
 g: 9.81               # [m/s2], dry preparation, no buoyancy
 mu_s: 0.4             # friction after the drop, grain-grain and grain-base
-kn: 2.0e+3            # per-contact k_n [N/m] (paper 1e6), scaled: kappa checked >= kappa_min
+kn: 3.0e+3            # per-contact k_n [N/m] (paper 1e6), scaled: kappa checked >= kappa_min
 kt_over_kn: 0.8
 kn_paper: 1.0e+6      # gamma_n = gamma_n_paper sqrt(kn / kn_paper): same restitution as the paper
 gamma_n_paper: 0.57
@@ -29,9 +31,9 @@ drop_max_steps: 400000
 drop_min_time: 0.40    # [s] the drop lasts at least this long (compaction continues after the fall)
 drop_tol: 0.03        # the frictionless drop ends when the MEAN unbalanced ratio < drop_tol (a
                       # frictionless packing keeps shuffling; friction on + relax_tol follows)
-nu_stop: 0.555
+nu_stop: 0.615
 max_removals: 400
 nu_range: [0.50, 0.66]
-nu_default: [0.56, 0.57, 0.58, 0.59, 0.60, 0.61, 0.62, 0.63]
+nu_default: [0.62, 0.63]
 nu_accuracy: 0.001
 nu_tolerance: 0.003

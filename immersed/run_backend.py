@@ -1,6 +1,6 @@
 """Run one avalanche simulation for the workflow's `run` rule, restartably.
 
-    python workflow/scripts/run_backend.py --backend yade --bed BED.parquet \
+    python -m immersed.run_backend --backend yade --bed BED.parquet \
         --profile quick --theta 26 --out results/quick/yade/nu0.63_th26
 
 Calls (from the checkout root) the backend's script exactly as its contract says:
@@ -13,7 +13,7 @@ script returns 0 it checks that the four schema files exist and that run.json sa
 "status": "done"; otherwise it exits non-zero (snakemake then deletes the declared
 outputs, never the checkpoints, and the next attempt resumes). A checkpoint that belongs
 to another run (another bed, theta or physics parameter: the driver refuses it with exit
-status 65, cases/yade/runident.py) is not resumed: the run starts again from the bed (the
+status 65, immersed/runident.py) is not resumed: the run starts again from the bed (the
 driver then removes the old checkpoint and outputs).
 """
 from __future__ import annotations
@@ -25,9 +25,8 @@ import shlex
 import subprocess
 import sys
 
-from wfutil import RUN_FILES  # noqa: E402  (this folder: the workflow's one list of a run's raw files)
-
-CHECKPOINT_MISMATCH = 65     # cases/yade/runident.py: the checkpoint belongs to another run
+from immersed.runident import CHECKPOINT_MISMATCH   # the driver's exit status: the checkpoint belongs to another run
+from immersed.runident import RAW_FILES as RUN_FILES
 
 
 def find_checkpoint(folder: str) -> str | None:

@@ -5,7 +5,7 @@ L_d: 4.0              # cell side L / d_mean (square section, periodic x, y)
 H_s_d: 6.0            # nominal bed thickness above z_base, / d_mean
 H_s_tol_d: 0.5        # H_s may move by this much (in d) per bed to hit nu_0
 margin_d: 4.0         # packing height dropped above z_base + H_s (room for compaction)
-d_mean: 6.9e-4        # [m] SPEC 1
+d_mean: 6.9e-4        # [m] docs/physics.md section 1
 d_ratio: 1.33         # d_max / d_min, diameters uniform in [d_min, d_max]
 rho_s: 2600.0         # [kg/m3]
 g: 9.81               # [m/s2], dry preparation, no buoyancy

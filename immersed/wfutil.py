@@ -15,9 +15,11 @@ __all__ = [
     "FIGURES", "figure_list", "figure_runs", "run_dir", "bed_file", "RUN_FILES",
 ]
 
+from immersed.runident import RAW_FILES
+
 KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")   # each has cases/<backend>/avalanche.py
-# Files a run writes (SPEC 5); run.json is written last (status done).
-RUN_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
+# Files a run writes (the run contract: immersed.runident); run.json is written last (status done).
+RUN_FILES = RAW_FILES
 
 
 def repose_angles(reps: list[dict]) -> tuple[list[float], str]:
@@ -115,7 +117,7 @@ def check_config(config: dict) -> None:
 
 # ------------------------------------------------------------------ names
 def nu_tag(nu0: float) -> str:
-    """0.56 -> '0.56', 0.625 -> '0.625' (as cases/yade/bedio.bed_stem: two decimals,
+    """0.56 -> '0.56', 0.625 -> '0.625' (as immersed/bedio.bed_stem: two decimals,
     three where the third is not zero)."""
     s = f"{float(nu0):.3f}"
     return s[:-1] if s.endswith("0") else s
@@ -158,7 +160,7 @@ def ref_backend(config: dict) -> str:
 
 
 # ------------------------------------------------------------------ figures
-# number -> (caption after SPEC 8, which runs it uses, what a placeholder says is missing)
+# number -> (caption after docs/physics.md section 8, which runs it uses, what a placeholder says is missing)
 # run selections: 'prep' (removal curve only), 'main' (all nu0 at theta_main),
 # 'fig04' (loose + dense at theta_main), 'dense_main' (the dense bed at theta_main),
 # 'dense_all' (the dense bed at every theta), 'all' (every run of the reference
@@ -247,18 +249,11 @@ def is_finite(x) -> bool:
         return False
 
 
-def project_root() -> str:
-    return os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-
-
 # ------------------------------------------------------------------ rule scripts
 def script_setup(smk):
-    """Common start of the `script:` rules: postproc importable (the workflow runs from
-    the checkout root), stdout/stderr into the rule's log, matplotlib headless."""
+    """Common start of the `script:` rules: stdout/stderr into the rule's log, matplotlib
+    headless."""
     import sys
-    root = os.getcwd()
-    if root not in sys.path:
-        sys.path.insert(0, root)
     os.environ.setdefault("MPLBACKEND", "Agg")
     if smk.log:
         fh = open(str(smk.log[0]), "w", buffering=1)
@@ -287,3 +282,32 @@ def write_json(path, obj):
     with open(tmp, "w") as fh:
         json.dump(clean_json(obj), fh, indent=1, allow_nan=False)
     os.replace(tmp, path)
+
+
+# ------------------------------------------------------------------ parameters in the graph
+# Run-profile keys that never change a run's outputs (how often it checkpoints, reports, how
+# many threads it uses): left out of the rules' params, so editing them reruns nothing.
+# Every other key (physics, numerics, t_end, sampling intervals) is a param of the run rule:
+# a change reruns exactly the runs of that profile and backend, and what reads them.
+OUTPUT_NEUTRAL = ("checkpoint_every", "progress_wall_s", "threads")
+
+
+def _yaml(path: str) -> dict:
+    import yaml
+    with open(path) as fh:
+        return yaml.safe_load(fh) or {}
+
+
+def prepare_parameters(profiles_dir: str, profile: str) -> dict:
+    """The preparation profile `profile` (profiles/prepare/<profile>.yaml) as a flat dict."""
+    return _yaml(os.path.join(profiles_dir, "prepare", f"{profile}.yaml"))
+
+
+def run_parameters(profiles_dir: str, backend: str, profile: str) -> dict:
+    """The parameters of a run of `backend` with run profile `profile` that can change its
+    outputs: profiles/run/<profile>.yaml (every backend), plus profiles/openfoam/<profile>.yaml
+    for openfoam, without OUTPUT_NEUTRAL. Sorted keys: a stable param value."""
+    P = _yaml(os.path.join(profiles_dir, "run", f"{profile}.yaml"))
+    if backend == "openfoam":
+        P |= {f"openfoam.{k}": v for k, v in _yaml(os.path.join(profiles_dir, "openfoam", f"{profile}.yaml")).items()}
+    return {k: P[k] for k in sorted(P) if k not in OUTPUT_NEUTRAL}

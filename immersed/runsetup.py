@@ -1,15 +1,11 @@
-"""The DEM part of a YADE case, shared by avalanche.py (immersed run) and repose.py (dry
-tilting test): bed checks, the periodic cell with its grains, and the contact law.
-
-Contact law (SPEC section 2): linear spring-dashpot, Coulomb friction mu_s. YADE's
-ViscElMat combines the per-material kn, cn, ks, cs in series, so each material gets
-twice the per-contact values of the run profile.
-"""
+"""Set-up of a run that every backend shares: the bed loaded and checked (format, nu_0,
+overlaps), the DEM time step checked against the contact duration, and the run geometry
+(lattice spacing, fluid height, tilted gravity, stiffness level)."""
 from pathlib import Path
 
 import numpy as np
 
-import bedio
+from immersed import bedio
 
 
 def load_bed(path, die):
@@ -81,69 +77,11 @@ def check_time_step(bed, P, die):
             f"{t_c / 10:.3g} s (t_c = pi sqrt(m_min/(2 kn)) = {t_c:.3g} s, lightest grain {m_min:.3g} kg)")
 
 
-def build_scene(bed, meta, P, height):
-    """Reset O: periodic cell L_x x L_y x height (z never wraps for contacts) holding the
-    bed's grains (fixed ones fixed) of one ViscElMat material from the profile P."""
-    import math
-    from yade import O, utils
-    from yade.wrapper import ViscElMat
-
-    O.reset()
-    O.periodic = True
-    O.cell.setBox(meta["L_x"], meta["L_y"], height)
-    mat = O.materials.append(ViscElMat(
-        density=P["rho_s"], kn=2 * P["kn"], cn=2 * P["gamma_n"], ks=2 * P["kt_over_kn"] * P["kn"],
-        cs=2 * P["gamma_t"], frictionAngle=math.atan(P["mu_s"]), label="grains"))
-    for row in bed.itertuples():
-        O.bodies.append(utils.sphere((row.x, row.y, row.z), row.r, material=mat, fixed=bool(row.fixed)))
-
-
-def contact_engines():
-    """Collider and interaction loop of the linear spring-dashpot law."""
-    from yade.wrapper import (Bo1_Sphere_Aabb, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop,
-                              Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic)
-    return [InsertionSortCollider([Bo1_Sphere_Aabb()], label="collider"),
-            InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
-                            [Law2_ScGeom_ViscElPhys_Basic()])]
-
-
-def relax(g_mag, P, tol=0.01, damping=0.4, max_steps=200000, check_every=200):
-    """Bring the loaded bed to rest under the run's own contact law before t = 0.
-
-    A bed is prepared with the preparation profile's (softer) contacts and without
-    buoyancy; its overlaps therefore hold forces that do not balance the run's contact
-    law, and would kick every grain when the run starts (measured on the quick loose bed:
-    mean grain speed ~1e-2 m/s in the first 25 ms of a dry tilt). This relaxes the bed,
-    untilted, under the vertical gravity g_mag [m/s^2] (the run's effective weight) with
-    local damping until the unbalanced-force ratio < tol, then zeroes all velocities and
-    resets the clock. Positions move by ~ the overlaps (~ d / kappa). Returns
-    (steps, unbalanced ratio)."""
-    from yade import O, utils
-    from yade.wrapper import ForceResetter, NewtonIntegrator
-
-    engines, dt = O.engines, O.dt
-    O.engines = [ForceResetter(), *contact_engines(), NewtonIntegrator(damping=damping, gravity=(0, 0, -g_mag))]
-    O.dt = P["dt_dem"]
-    steps, ub = 0, float("inf")
-    while steps < max_steps:
-        O.run(check_every, True)
-        steps += check_every
-        ub = utils.unbalancedForce()
-        if ub < tol:
-            break
-    for b in O.bodies:
-        b.state.vel = (0, 0, 0)
-        b.state.angVel = (0, 0, 0)
-    O.engines, O.dt = engines, dt
-    O.resetTime()
-    return steps, ub
-
-
 def run_geometry(meta, P, theta_deg):
     """Derived numbers of an immersed run, the same for every backend: d_mean, lattice
     spacing dx = d / d_over_dx, fluid height (z_base + H_s + H_f_extra_d d rounded up to
     whole dx: nz, z_top), tilted gravity g (sin theta, 0, -cos theta), buoyant weight
-    stress at the base sigma_zz and stiffness level kappa = kn / (sigma_zz d) (SPEC 2)."""
+    stress at the base sigma_zz and stiffness level kappa = kn / (sigma_zz d) (docs/physics.md section 2)."""
     import math
     d = meta["d_mean"]
     dx = d / P["d_over_dx"]

@@ -2,7 +2,7 @@
 
 `periodic_packing(phi, ...)` returns a random arrangement of non-overlapping spheres in a
 periodic cube at exactly the solid fraction `phi`, with the project's size distribution
-(diameters uniform in [d_min, d_ratio d_min], mean d_mean; cases/yade/profiles/paper.yaml).
+(diameters uniform in [d_min, d_ratio d_min], mean d_mean; immersed/profiles/prepare/paper.yaml).
 
 Method (overlap removal with growing radii): the diameters are drawn until their volume
 reaches phi L_d^3 d_mean^3 and the cube side L is then set so that the solid fraction is

@@ -1,9 +1,10 @@
-"""Run parameters of the YADE cases: a profile file plus --set overrides, range-checked.
+"""Run parameters of every backend: a profile file plus --set overrides, range-checked.
 
     P = runparams.load("smoke", ["t_end=0.05"], die, extra=REPOSE_DEFAULTS)
 
-Profiles are cases/yade/run_profiles/<profile>.yaml (paper = SPEC values; quick, smoke =
-documented scalings). `extra` adds script-specific parameters with their defaults (e.g.
+Profiles are immersed/profiles/run/<profile>.yaml (paper = the paper's values; quick,
+smoke = documented scalings); the preparation profiles are in profiles/prepare, the
+OpenFOAM backend's own parameters in profiles/openfoam. `extra` adds script-specific parameters with their defaults (e.g.
 the tilting protocol of repose.py); they may be overridden by --set like the others.
 Every error goes through `die(message)` (one line, names the parameter and its range).
 """
@@ -13,7 +14,8 @@ from pathlib import Path
 
 import yaml
 
-HERE = Path(__file__).resolve().parent
+PROFILES = Path(__file__).resolve().parent / "profiles"   # prepare/, run/, openfoam/
+RUN_PROFILES = PROFILES / "run"
 
 # parameter: (low, high, inclusive low) -- physical ranges, SI
 RANGES = {
@@ -27,7 +29,7 @@ RANGES = {
 
 
 def known_profiles():
-    return sorted(p.stem for p in (HERE / "run_profiles").glob("*.yaml"))
+    return sorted(p.stem for p in RUN_PROFILES.glob("*.yaml"))
 
 
 INT_KEYS = ("threads",)      # parameters that must be whole numbers
@@ -56,7 +58,7 @@ def _convert(k, old, v, die):
 def load(profile, sets, die, extra=None, ranges=None):
     """Parameters of `profile` with the KEY=VALUE overrides `sets`, checked against RANGES
     (and `ranges` for the `extra` parameters)."""
-    prof_file = HERE / "run_profiles" / f"{profile}.yaml"
+    prof_file = RUN_PROFILES / f"{profile}.yaml"
     if not prof_file.exists():
         die(f"--profile = '{profile}' is not one of {known_profiles()}")
     P = dict(extra or {})

@@ -1,4 +1,7 @@
-"""Helpers for the LBM tests: SI parameters built from lattice quantities.
+"""The LBM core's validation cases (used by tests/lbm, the validation figure S3 and
+bench/drag_table.py): SI parameters built from lattice quantities, the force-driven
+channel, the Taylor-Green decay, the fixed-sphere drag in a periodic array and its
+Sangani-Acrivos reference.
 
 We use dx = 1 mm, dt = 1 ms, rho = 1000 kg/m3, so the lattice speed dx/dt is 1 m/s and
 lattice and SI numbers are easy to compare; everything passed to lbmcore is SI.
@@ -20,7 +23,7 @@ ROUNDOFF = 1e6 if SINGLE else 1.0
 
 
 def eta_for_tau(tau, dx=DX, dt=DT, rho=RHO):
-    """Dynamic viscosity [Pa s] giving relaxation time tau (inverse of SPEC Eq. A19)."""
+    """Dynamic viscosity [Pa s] giving relaxation time tau (inverse of the paper's Eq. A19)."""
     return (tau - 0.5) / 3.0 * rho * dx * dx / dt
 
 

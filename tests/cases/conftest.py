@@ -1,6 +1,0 @@
-import sys
-from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "cases" / "yade"))
-sys.path.insert(0, str(ROOT / "cases" / "permeability"))

@@ -1,0 +1,66 @@
+# Validation of the config, the workflow's constants and its input/param functions.
+# Included first by the Snakefile; the rules use only what is defined here.
+import glob
+import os
+
+from snakemake.utils import validate
+
+from immersed import wfutil
+
+SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
+wfutil.validate_config(config, SCHEMA)   # readable messages (config path + explanation)
+validate(config, SCHEMA)                 # the same schema; fills the defaults
+wfutil.check_config(config)              # what a schema cannot say (backends implemented, ...)
+
+PROFILE = config["profile"]
+BACKENDS = config["backends"]
+GRID = wfutil.grid(config)
+FIGS = wfutil.figure_list(config)
+R = f"results/{PROFILE}"
+# The profiles of this checkout (preparation, run, OpenFOAM's own): their values are the
+# params of the prepare, repose and run rules, so a change to one reruns what it affects.
+PROFILES = os.path.join(workflow.basedir, "immersed", "profiles")
+# The analysis is code: the jobs that run postproc (analyse_run, model_fit, figure) take its
+# sources as inputs, so changing postproc reruns exactly those (and never a DEM/LBM run).
+POSTPROC_CODE = sorted(os.path.relpath(p, workflow.basedir) for p in
+                       glob.glob(os.path.join(workflow.basedir, "postproc", "**", "*.py"), recursive=True))
+
+
+def res(stage, key, default):
+    """config resources.<stage>.<key>, else `default`."""
+    return config.get("resources", {}).get(stage, {}).get(key, default)
+
+
+def prepare_parameters(wc):
+    """The preparation profile's values (a change re-prepares the beds, and so reruns every run)."""
+    return wfutil.prepare_parameters(PROFILES, wc.profile)
+
+
+def run_parameters(wc):
+    """The run profile's values that can change a run's outputs (wfutil.OUTPUT_NEUTRAL left out)."""
+    return wfutil.run_parameters(PROFILES, wc.backend, wc.profile)
+
+
+def repose_parameters(wc):
+    """A dry tilting test uses the YADE run profile's contact law and time step."""
+    return wfutil.run_parameters(PROFILES, "yade", wc.profile)
+
+
+def run_inputs(backend, nu0, theta):
+    """The raw files of one run."""
+    d = wfutil.run_dir(PROFILE, backend, nu0, theta)
+    return [f"{d}/{f}" for f in wfutil.RUN_FILES]
+
+
+def figure_inputs(wc):
+    """What figure wc.fig reads: the removal curve, or the raw files of its runs (+ the dry
+    tilting tests for Fig. 21 when enabled)."""
+    sel = wfutil.FIGURES[wc.fig][1]
+    if sel == "prep":
+        return [f"results/{wc.profile}/beds/removal_curve.csv"]
+    out = []
+    for b, n, t in wfutil.figure_runs(config, wc.fig):
+        out += run_inputs(b, n, t)
+    if wc.fig == "21" and config["repose"]["enabled"]:   # measured theta_r (dry tilting tests)
+        out += [f"results/{wc.profile}/repose/nu{wfutil.nu_tag(v)}/repose.json" for v in config["repose"]["nu0"]]
+    return out
