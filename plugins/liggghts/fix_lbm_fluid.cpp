@@ -5,7 +5,7 @@
    iteration 0):
      - every `substeps` DEM steps (k % substeps == 0) one fluid step: the spheres of the
        group (tag order) are given to lbm::Fluid with their positions now and their
-       velocities averaged over the DEM steps since the last fluid step (averageVelocity),
+       velocities averaged over the DEM steps since the last fluid step (average_velocity),
        the fluid steps, and the hydrodynamic force and torque of each sphere are stored
        in the per-atom properties <ID>_force and <ID>_torque;
      - at every DEM step the stored force and torque, plus the Archimedes force
@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <numeric>
 
+#include <lbm/dem_coupling.hpp>
 #include <lbm/errors.hpp>
 #include <lbm/fluid.hpp>
 
@@ -89,9 +90,14 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
     fail(buf);
   }
 
-  static const char *ALLOWED = "dx, rho, eta, zBottom, zTop, substeps, latticeVelocity, top, bottom, fluidAccel, "
-                               "collision, magic, interpolated, radius_shift, buoyancy, averageVelocity, machWarn, machAbort, "
-                               "fixed, profiles, checkpoint, resume";
+  static const char *ALLOWED = "dx, rho, eta, z_bottom, z_top, substeps, lattice_velocity, top, bottom, fluid_accel, "
+                               "collision, magic, interpolated, radius_shift, average_forces, buoyancy, average_velocity, "
+                               "mach_warn, mach_abort, fixed, profiles, checkpoint, resume";
+  // the spellings of the first version (those of the YADE engine's attributes), still accepted
+  static const char *const DEPRECATED[][2] = {
+      {"zBottom", "z_bottom"}, {"zTop", "z_top"}, {"latticeVelocity", "lattice_velocity"},
+      {"fluidAccel", "fluid_accel"}, {"averageVelocity", "average_velocity"}, {"averageForces", "average_forces"},
+      {"machWarn", "mach_warn"}, {"machAbort", "mach_abort"}};
   int iarg = 3;
   auto need = [&](int n) {
     if (iarg + n >= narg) {
@@ -102,22 +108,31 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   };
   while (iarg < narg) {
     const char *k = arg[iarg];
+    for (const auto &d : DEPRECATED)
+      if (strcmp(k, d[0]) == 0) {
+        if (comm->me == 0) {
+          char buf[160];
+          snprintf(buf, sizeof buf, "fix lbm/fluid: keyword '%s' is deprecated, use '%s'", d[0], d[1]);
+          error->warning(FLERR, buf);
+        }
+        k = d[1];
+      }
     if (strcmp(k, "dx") == 0) {
       need(1); dx_ = numeric_arg(k, arg[iarg + 1]); check_range(k, dx_, 0, false, "(0, inf) [m]"); iarg += 2;
     } else if (strcmp(k, "rho") == 0) {
       need(1); rho_ = numeric_arg(k, arg[iarg + 1]); check_range(k, rho_, 0, false, "(0, inf) [kg/m^3]"); iarg += 2;
     } else if (strcmp(k, "eta") == 0) {
       need(1); eta_ = numeric_arg(k, arg[iarg + 1]); check_range(k, eta_, 0, false, "(0, inf) [Pa s]"); iarg += 2;
-    } else if (strcmp(k, "zBottom") == 0) {
+    } else if (strcmp(k, "z_bottom") == 0) {
       need(1); zBottom_ = numeric_arg(k, arg[iarg + 1]); have_zBottom_ = true; iarg += 2;
-    } else if (strcmp(k, "zTop") == 0) {
+    } else if (strcmp(k, "z_top") == 0) {
       need(1); zTop_ = numeric_arg(k, arg[iarg + 1]); have_zTop_ = true; iarg += 2;
     } else if (strcmp(k, "substeps") == 0) {
       need(1);
       const double s = numeric_arg(k, arg[iarg + 1]);
       if (!(s >= 0) || s != std::floor(s) || s > 1e9) fail("keyword 'substeps' must be a whole number >= 0 (0 = derived)");
       substeps_ = int(s); iarg += 2;
-    } else if (strcmp(k, "latticeVelocity") == 0) {
+    } else if (strcmp(k, "lattice_velocity") == 0) {
       need(1); latticeVelocity_ = numeric_arg(k, arg[iarg + 1]);
       check_range(k, latticeVelocity_, 0, false, "(0, inf) [m/s]"); iarg += 2;
     } else if (strcmp(k, "top") == 0) {
@@ -130,7 +145,7 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       if (bottom_ != "noslip" && bottom_ != "periodic")
         fail("keyword 'bottom' must be 'noslip' or 'periodic', got '" + bottom_ + "'");
       iarg += 2;
-    } else if (strcmp(k, "fluidAccel") == 0) {
+    } else if (strcmp(k, "fluid_accel") == 0) {
       need(3);
       for (int a = 0; a < 3; a++) fluidAccel_[a] = numeric_arg(k, arg[iarg + 1 + a]);
       iarg += 4;
@@ -146,13 +161,15 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       need(1); radiusShift_ = numeric_arg(k, arg[iarg + 1]);
       if (!(std::fabs(radiusShift_) <= 0.5)) fail("keyword 'radius_shift' must be in -0.5 .. 0.5 (lattice spacings)");
       iarg += 2;
+    } else if (strcmp(k, "average_forces") == 0) {
+      need(1); averageForces_ = yes_no(k, arg[iarg + 1]); iarg += 2;
     } else if (strcmp(k, "buoyancy") == 0) {
       need(1); buoyancy_ = yes_no(k, arg[iarg + 1]); iarg += 2;
-    } else if (strcmp(k, "averageVelocity") == 0) {
+    } else if (strcmp(k, "average_velocity") == 0) {
       need(1); averageVelocity_ = yes_no(k, arg[iarg + 1]); iarg += 2;
-    } else if (strcmp(k, "machWarn") == 0) {
+    } else if (strcmp(k, "mach_warn") == 0) {
       need(1); machWarn_ = numeric_arg(k, arg[iarg + 1]); check_range(k, machWarn_, 0, false, "(0, inf)"); iarg += 2;
-    } else if (strcmp(k, "machAbort") == 0) {
+    } else if (strcmp(k, "mach_abort") == 0) {
       need(1); machAbort_ = numeric_arg(k, arg[iarg + 1]); check_range(k, machAbort_, 0, false, "(0, inf)"); iarg += 2;
     } else if (strcmp(k, "fixed") == 0) {
       need(1);
@@ -176,9 +193,14 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
     }
   }
   if (!(dx_ > 0)) fail("keyword 'dx' (lattice spacing [m], > 0) is required");
-  if (!have_zTop_) fail("keyword 'zTop' (height of the top face of the fluid [m]) is required");
-  if (!(zTop_ > zBottom_)) fail("keyword 'zTop' must be > zBottom [m]");
-  if ((top_ == "periodic") != (bottom_ == "periodic")) fail("keywords 'top' and 'bottom' must both be 'periodic' or neither");
+  if (!have_zTop_) fail("keyword 'z_top' (height of the top face of the fluid [m]) is required");
+  if (!(zTop_ > zBottom_)) fail("keyword 'z_top' must be > z_bottom [m]");
+  try {
+    lbm::FluidParams p;
+    lbm::dem_coupling::set_z_faces(p, bottom_, top_);
+  } catch (const std::invalid_argument &e) {
+    fail(std::string("keywords 'top', 'bottom': ") + e.what());
+  }
   if (profile_every_ > 0) nevery = profile_every_;
 
   id_force_ = std::string(id) + "_force";
@@ -243,7 +265,7 @@ void FixLbmFluid::build_fluid()
   if (!domain->xperiodic || !domain->yperiodic)
     fail("the box must be periodic in x and y (boundary p p ...): the box gives the lattice in x and y");
   if (!(update->dt > 0)) fail("the timestep must be > 0");
-  if (substeps_ == 0) substeps_ = std::max(1, int(std::lround(dx_ / latticeVelocity_ / update->dt)));
+  if (substeps_ == 0) substeps_ = lbm::dem_coupling::derived_substeps(dx_, latticeVelocity_, update->dt);
   lbm::FluidParams p;
   p.Lx = domain->xprd;
   p.Ly = domain->yprd;
@@ -257,11 +279,9 @@ void FixLbmFluid::build_fluid()
   p.radius_shift = radiusShift_;
   p.mach_warn = machWarn_;
   p.mach_abort = machAbort_;
-  p.collision = collision_ == "BGK" ? lbm::Collision::BGK : lbm::Collision::TRT;
-  p.faces[4] = bottom_ == "periodic" ? lbm::Face::periodic() : lbm::Face::no_slip();
-  if (top_ == "pressure") p.faces[5] = lbm::Face::pressure_outlet(0.0);
-  else if (top_ == "noslip") p.faces[5] = lbm::Face::no_slip();
-  else p.faces[5] = lbm::Face::periodic();
+  p.average_forces = averageForces_;
+  p.collision = lbm::dem_coupling::collision(collision_);   // names checked by the constructor
+  lbm::dem_coupling::set_z_faces(p, bottom_, top_);
   p.body_accel = {fluidAccel_[0], fluidAccel_[1], fluidAccel_[2]};
   try {
     fluid_ = std::make_shared<lbm::Fluid>(p);
@@ -335,14 +355,10 @@ void FixLbmFluid::fluid_step()
     y_[s] = x[i][1] - domain->boxlo[1];
     z_[s] = x[i][2] - zBottom_;
     r_[s] = radius[i];
-    const double cnt = vs[i][6];
-    if (averageVelocity_ && cnt > 0) {
-      vx_[s] = vs[i][0] / cnt; vy_[s] = vs[i][1] / cnt; vz_[s] = vs[i][2] / cnt;
-      wx_[s] = vs[i][3] / cnt; wy_[s] = vs[i][4] / cnt; wz_[s] = vs[i][5] / cnt;
-    } else {
-      vx_[s] = v[i][0]; vy_[s] = v[i][1]; vz_[s] = v[i][2];
-      wx_[s] = omega[i][0]; wy_[s] = omega[i][1]; wz_[s] = omega[i][2];
-    }
+    double vm[3] = {v[i][0], v[i][1], v[i][2]}, wm[3] = {omega[i][0], omega[i][1], omega[i][2]};
+    if (averageVelocity_) lbm::dem_coupling::mean_motion(vs[i], vs[i] + 3, vs[i][6], vm, wm);   // else: now
+    vx_[s] = vm[0]; vy_[s] = vm[1]; vz_[s] = vm[2];
+    wx_[s] = wm[0]; wy_[s] = wm[1]; wz_[s] = wm[2];
     fixedFlag_[s] = (mask[i] & fixed_groupbit_) ? 1 : 0;
   }
   for (int i = 0; i < nlocal; i++)
@@ -393,20 +409,17 @@ void FixLbmFluid::accumulate_and_apply(bool accumulate)
   double **v = atom->v, **omega = atom->omega, **f = atom->f, **torque = atom->torque;
   double *radius = atom->radius;
   double **vs = fix_vsum_->array_atom, **hf = fix_force_->array_atom, **ht = fix_torque_->array_atom;
-  const double c = rho_ * 4.0 / 3.0 * M_PI;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     if (averageVelocity_ && accumulate) {
-      for (int a = 0; a < 3; a++) {
-        vs[i][a] += v[i][a];
-        vs[i][3 + a] += omega[i][a];
-      }
+      lbm::dem_coupling::add_motion(vs[i], vs[i] + 3, v[i], omega[i]);
       vs[i][6] += 1.0;
     }
     if (mask[i] & fixed_groupbit_) continue;
-    const double bf = buoyancy_ ? c * radius[i] * radius[i] * radius[i] : 0.0;
+    const std::array<double, 3> fb =
+        buoyancy_ ? lbm::dem_coupling::buoyancy(rho_, radius[i], gravity_) : std::array<double, 3>{{0.0, 0.0, 0.0}};
     for (int a = 0; a < 3; a++) {
-      f[i][a] += hf[i][a] - bf * gravity_[a];
+      f[i][a] += hf[i][a] + fb[a];
       torque[i][a] += ht[i][a];
     }
   }

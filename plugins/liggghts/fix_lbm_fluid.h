@@ -41,12 +41,12 @@ class FixLbmFluid : public Fix {
   double dx_ = 0, latticeVelocity_ = 3.0, rho_ = 1000.0, eta_ = 0.025;
   double zBottom_ = 0, zTop_ = 0;
   bool have_zBottom_ = false, have_zTop_ = false;
-  int substeps_ = 0;                 // 0 = derived at setup from latticeVelocity
+  int substeps_ = 0;                 // 0 = derived at setup from lattice_velocity
   std::string top_ = "pressure", bottom_ = "noslip", collision_ = "TRT";
   double fluidAccel_[3] = {0, 0, 0};
   double magic_ = 3.0 / 16.0;
   double radiusShift_ = 0.0;  // hydrodynamic radius r + radiusShift_ dx
-  bool interpolated_ = false, buoyancy_ = true, averageVelocity_ = true;
+  bool interpolated_ = false, buoyancy_ = true, averageVelocity_ = true, averageForces_ = true;
   double machWarn_ = 0.1, machAbort_ = 0.3;
   int fixed_groupbit_ = 0;           // atoms of this group are immobile walls
   int profile_every_ = 0;            // write layer profiles every N DEM steps (0: never)

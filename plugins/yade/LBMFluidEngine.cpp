@@ -4,6 +4,7 @@
 #include <pkg/common/Sphere.hpp>
 #include <pkg/dem/NewtonIntegrator.hpp>
 
+#include <lbm/dem_coupling.hpp>
 #include <lbm/errors.hpp>
 #include <lbm/fluid.hpp>
 
@@ -84,7 +85,7 @@ void LBMFluidEngine::buildFluid()
 	if (threads < 0) fail("threads = " + std::to_string(threads) + " must be >= 0 (0 = YADE's count, yade -j)");
 	if (substeps == 0) {
 		if (!(latticeVelocity > 0)) fail("latticeVelocity = " + std::to_string(double(latticeVelocity)) + " must be > 0 [m/s]");
-		substeps = std::max(1, int(std::lround(double(dx / latticeVelocity / scene->dt))));
+		substeps = lbm::dem_coupling::derived_substeps(double(dx), double(latticeVelocity), double(scene->dt));
 	}
 	lbm::FluidParams p;
 	p.Lx    = double(h(0, 0));
@@ -100,24 +101,12 @@ void LBMFluidEngine::buildFluid()
 	p.average_forces = averageForces;
 	p.mach_warn       = double(machWarn);
 	p.mach_abort      = double(machAbort);
-	if (collision == "TRT") p.collision = lbm::Collision::TRT;
-	else if (collision == "BGK")
-		p.collision = lbm::Collision::BGK;
-	else
-		fail("collision = '" + collision + "' must be 'TRT' or 'BGK'");
-	if (bottom == "noslip") p.faces[4] = lbm::Face::no_slip();
-	else if (bottom == "periodic")
-		p.faces[4] = lbm::Face::periodic();
-	else
-		fail("bottom = '" + bottom + "' must be 'noslip' or 'periodic'");
-	if (top == "pressure") p.faces[5] = lbm::Face::pressure_outlet(0.0);
-	else if (top == "noslip")
-		p.faces[5] = lbm::Face::no_slip();
-	else if (top == "periodic")
-		p.faces[5] = lbm::Face::periodic();
-	else
-		fail("top = '" + top + "' must be 'pressure', 'noslip' or 'periodic'");
-	if ((top == "periodic") != (bottom == "periodic")) fail("top and bottom must both be 'periodic' or neither");
+	try {
+		p.collision = lbm::dem_coupling::collision(collision);
+		lbm::dem_coupling::set_z_faces(p, bottom, top);
+	} catch (const std::invalid_argument& e) {
+		fail(e.what());
+	}
 	p.body_accel = { double(fluidAccel[0]), double(fluidAccel[1]), double(fluidAccel[2]) };
 	try {
 		const FluidThreads nt(threads); // first touch of the lattice by the threads that will step it
@@ -169,14 +158,16 @@ void LBMFluidEngine::action()
 		const std::vector<int> idsPrev = ids_;
 		gatherSpheres();
 		const std::size_t n = ids_.size();
-		if (averageVelocity && nSum_ > 0 && nPrev == n && idsPrev == ids_) {
+		if (averageVelocity && nPrev == n && idsPrev == ids_) { // the same spheres since the last fluid step
 			for (std::size_t i = 0; i < n; i++) {
-				vx_[i] = double(velSum_[i][0] / nSum_);
-				vy_[i] = double(velSum_[i][1] / nSum_);
-				vz_[i] = double(velSum_[i][2] / nSum_);
-				wx_[i] = double(angSum_[i][0] / nSum_);
-				wy_[i] = double(angSum_[i][1] / nSum_);
-				wz_[i] = double(angSum_[i][2] / nSum_);
+				double v[3] = { vx_[i], vy_[i], vz_[i] }, w[3] = { wx_[i], wy_[i], wz_[i] };
+				if (!lbm::dem_coupling::mean_motion(velSum_[i].data(), angSum_[i].data(), double(nSum_), v, w)) break;
+				vx_[i] = v[0];
+				vy_[i] = v[1];
+				vz_[i] = v[2];
+				wx_[i] = w[0];
+				wy_[i] = w[1];
+				wz_[i] = w[2];
 			}
 		}
 		velSum_.assign(n, Vector3r::Zero());
@@ -218,13 +209,13 @@ void LBMFluidEngine::action()
 	for (std::size_t i = 0; i < ids_.size(); i++) {
 		const auto& b = Body::byId(ids_[i], scene);
 		if (!b) continue;
-		if (accumulate) {
-			velSum_[i] += b->state->vel;
-			angSum_[i] += b->state->angVel;
-		}
+		if (accumulate) lbm::dem_coupling::add_motion(velSum_[i].data(), angSum_[i].data(), b->state->vel.data(), b->state->angVel.data());
 		if (!b->isDynamic()) continue;
 		Vector3r f = force_[i];
-		if (buoyancy) f -= rho * (4.0 / 3.0) * Mathr::PI * std::pow(r_[i], 3) * g;
+		if (buoyancy) {
+			const auto fb = lbm::dem_coupling::buoyancy(double(rho), r_[i], g.data());
+			f += Vector3r(fb[0], fb[1], fb[2]);
+		}
 		scene->forces.addForce(ids_[i], f);
 		scene->forces.addTorque(ids_[i], torque_[i]);
 	}

@@ -24,7 +24,7 @@ run 200
 variable vz equal vz[1]
 print "VZ ${{vz}}"
 """
-GOOD = "dx 1e-4 zBottom 0 zTop 0.003 rho 1000 eta 0.025"
+GOOD = "dx 1e-4 z_bottom 0 z_top 0.003 rho 1000 eta 0.025"
 
 
 def test_fix_runs_and_buoyancy_acts(run_liggghts):
@@ -49,18 +49,28 @@ def test_unknown_keyword_is_named(run_liggghts):
 
 
 @pytest.mark.parametrize("args,msg", [
-    ("dx -1 zTop 0.003", "keyword 'dx' = -1 must be in (0, inf)"),
-    ("dx 1e-4 zTop 0.003 eta abc", "keyword 'eta' needs a number, got 'abc'"),
-    ("dx 1e-4", "keyword 'zTop'"),
-    ("dx 1e-4 zTop 0.003 top open", "keyword 'top' must be 'pressure', 'noslip' or 'periodic'"),
-    ("dx 1e-4 zTop 0.003 fixed nosuchgroup", "keyword 'fixed': no group 'nosuchgroup'"),
-    ("dx 1e-4 zTop 0.003 fluidAccel 0 0", "keyword 'fluidAccel' needs 3 values"),
-    ("dx 3e-4 zTop 0.003", "whole number"),                      # 0.002 / 3e-4 is not whole
+    ("dx -1 z_top 0.003", "keyword 'dx' = -1 must be in (0, inf)"),
+    ("dx 1e-4 z_top 0.003 eta abc", "keyword 'eta' needs a number, got 'abc'"),
+    ("dx 1e-4", "keyword 'z_top'"),
+    ("dx 1e-4 z_top 0.003 top open", "keyword 'top' must be 'pressure', 'noslip' or 'periodic'"),
+    ("dx 1e-4 z_top 0.003 fixed nosuchgroup", "keyword 'fixed': no group 'nosuchgroup'"),
+    ("dx 1e-4 z_top 0.003 fluid_accel 0 0", "keyword 'fluid_accel' needs 3 values"),
+    ("dx 3e-4 z_top 0.003", "whole number"),                      # 0.002 / 3e-4 is not whole
 ])
 def test_bad_values_are_named(run_liggghts, args, msg):
     p = run_liggghts(INPUT.format(fixargs=args))
     out = p.stdout + p.stderr
     assert "ERROR" in out and msg in out, out[-2000:]
+
+
+def test_old_keyword_spellings_still_run_with_a_deprecation_warning(run_liggghts):
+    """zBottom, zTop (the YADE attribute spellings of the first version) run as z_bottom,
+    z_top, each with one warning naming its replacement."""
+    p = run_liggghts(INPUT.format(fixargs="dx 1e-4 zBottom 0 zTop 0.003 rho 1000 eta 0.025 averageForces yes"))
+    out = p.stdout + p.stderr
+    assert p.returncode == 0 and "ERROR" not in out, out[-2000:]
+    for old, new in (("zBottom", "z_bottom"), ("zTop", "z_top"), ("averageForces", "average_forces")):
+        assert f"keyword '{old}' is deprecated, use '{new}'" in out
 
 
 def test_debian_liggghts_lacks_the_style(run_liggghts):

@@ -10,7 +10,7 @@ HEAD = one_grain_box(0.0011)
 FIXES = """
 fix integr all nve/sphere
 fix grav all gravity 9.81 vector 0.3 0 -1
-fix fl all lbm/fluid dx {dx} zBottom 0 zTop 0.003 rho 1000 eta 0.025 substeps 7 interpolated yes checkpoint fluid.*.lbm {extra}
+fix fl all lbm/fluid dx {dx} z_bottom 0 z_top 0.003 rho 1000 eta 0.025 substeps 7 interpolated yes checkpoint fluid.*.lbm {extra}
 timestep 1e-5
 """
 TAIL = """

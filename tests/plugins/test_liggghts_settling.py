@@ -32,8 +32,8 @@ create_atoms 1 single {c} {c} {c} units box
 set atom 1 diameter {d} density {rho_s}
 fix integr all nve/sphere
 fix grav all gravity {g} vector 0 0 -1
-fix fl all lbm/fluid dx {dx} zBottom 0 zTop {L} top periodic bottom periodic rho {rho_f} eta {eta} &
-    fluidAccel 0 0 {fa} substeps 10 interpolated yes
+fix fl all lbm/fluid dx {dx} z_bottom 0 z_top {L} top periodic bottom periodic rho {rho_f} eta {eta} &
+    fluid_accel 0 0 {fa} substeps 10 interpolated yes
 timestep {dt}
 variable vz equal vz[1]
 fix pr all print 10 "VZ ${{vz}}" screen yes
