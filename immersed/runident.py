@@ -27,11 +27,12 @@ from pathlib import Path
 
 import numpy as np
 
+from immersed.rawschema import RAW_FILES   # re-exported: the run contract
+
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
            "refuse_mismatch", "unreadable_checkpoint", "clear_stale_outputs", "lock_folder", "open_run_folder"]
 
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
-RAW_FILES = ("run.json", "grains.parquet", "contacts.parquet", "fluid_profiles.parquet")
 CHECKPOINT_MISMATCH = 65      # EX_DATAERR: the checkpoint belongs to another run
 IDENTITY_FILE = "identity.json"
 

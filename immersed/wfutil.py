@@ -160,38 +160,38 @@ def ref_backend(config: dict) -> str:
 
 
 # ------------------------------------------------------------------ figures
-# number -> (caption after docs/physics.md section 8, which runs it uses, what a placeholder says is missing)
+# number -> (caption after docs/physics.md section 8, which runs it uses)
 # run selections: 'prep' (removal curve only), 'main' (all nu0 at theta_main),
 # 'fig04' (loose + dense at theta_main), 'dense_main' (the dense bed at theta_main),
 # 'dense_all' (the dense bed at every theta), 'all' (every run of the reference
 # backend), 'backends' (every run of every backend), 'none'.
 FIGURES = {
-    "02": ("packing fraction vs number of grains removed (preparation)", "prep", ""),
+    "02": ("packing fraction vs number of grains removed (preparation)", "prep"),
     "03": ("snapshot: contacts, grain velocities and excess pressure (3D render, matplotlib)",
-           "dense_main", ""),
-    "04": ("space-time maps v_x(z,t) and p_f(z,t), loose and dense, theta_main", "fig04", ""),
-    "05": ("v_x^cm(t) and nu(t) for all nu_0 at theta_main", "main", ""),
-    "06": ("p_f(z=0,t) and tan psi(t), trigger marked", "main", ""),
-    "07": ("v_x^cm, nu, p_f(0) vs t for every theta at the dense nu_0", "dense_all", ""),
-    "08": ("t_trig and nu_trig/nu_0 vs nu_0 per theta with model lines", "all", ""),
-    "09": ("v_x^cm vs eps_zx per theta, failure strain marked", "all", ""),
-    "10": ("v_x(z,t) and p_f(z,t) at several heights, dense bed, theta_main", "dense_main", ""),
-    "11": ("creep-averaged <v_x>(z), <v_z>(z) with std bars, every theta", "dense_all", ""),
-    "12": ("creep-averaged <p_f>(z) and <tan psi>(z) with Eq. 23", "dense_all", ""),
-    "13": ("tan psi+ vs nu_0 with the linear fit (Eq. 13), the report's run set", "all", ""),
-    "14": ("tan theta/<R> vs nu_0 per theta (Eq. 28)", "all", ""),
-    "15": ("nu/nu_0 vs t/t_c (Eq. 32)", "main", ""),
-    "16": ("eps_zz vs t/t_c (Eq. 34)", "main", ""),
-    "17": ("t_trig/t_c vs nu_0 with the model line (Eq. 35)", "all", ""),
-    "18": ("coordination number Z and anisotropy a_c vs eps_zx", "main", ""),
-    "19": ("theta_c and theta_sigma vs eps_zx", "main", ""),
-    "20": ("a_c vs eps_zx for every theta at the dense nu_0", "dense_all", ""),
-    "21": ("<R> vs tan theta with Eq. 42 and its linear approximation", "all", ""),
-    "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every backend (same beds)", "backends", ""),
+           "dense_main"),
+    "04": ("space-time maps v_x(z,t) and p_f(z,t), loose and dense, theta_main", "fig04"),
+    "05": ("v_x^cm(t) and nu(t) for all nu_0 at theta_main", "main"),
+    "06": ("p_f(z=0,t) and tan psi(t), trigger marked", "main"),
+    "07": ("v_x^cm, nu, p_f(0) vs t for every theta at the dense nu_0", "dense_all"),
+    "08": ("t_trig and nu_trig/nu_0 vs nu_0 per theta with model lines", "all"),
+    "09": ("v_x^cm vs eps_zx per theta, failure strain marked", "all"),
+    "10": ("v_x(z,t) and p_f(z,t) at several heights, dense bed, theta_main", "dense_main"),
+    "11": ("creep-averaged <v_x>(z), <v_z>(z) with std bars, every theta", "dense_all"),
+    "12": ("creep-averaged <p_f>(z) and <tan psi>(z) with Eq. 23", "dense_all"),
+    "13": ("tan psi+ vs nu_0 with the linear fit (Eq. 13), the report's run set", "all"),
+    "14": ("tan theta/<R> vs nu_0 per theta (Eq. 28)", "all"),
+    "15": ("nu/nu_0 vs t/t_c (Eq. 32)", "main"),
+    "16": ("eps_zz vs t/t_c (Eq. 34)", "main"),
+    "17": ("t_trig/t_c vs nu_0 with the model line (Eq. 35)", "all"),
+    "18": ("coordination number Z and anisotropy a_c vs eps_zx", "main"),
+    "19": ("theta_c and theta_sigma vs eps_zx", "main"),
+    "20": ("a_c vs eps_zx for every theta at the dense nu_0", "dense_all"),
+    "21": ("<R> vs tan theta with Eq. 42 and its linear approximation", "all"),
+    "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every backend (same beds)", "backends"),
     "S2": ("OpenFOAM cross-check: v_x^cm(t), nu(t), p_f(0,t) of every backend on the same beds "
-           "(add openfoam to backends; cases/openfoam/crosscheck.py for single pairs)", "backends", ""),
+           "(add openfoam to backends; cases/openfoam/crosscheck.py for single pairs)", "backends"),
     "S3": ("LBM fluid solver validation sheet (Poiseuille, Taylor-Green, sphere drag; "
-           "postproc.validation_data runs lbmcore, ~1 min)", "none", ""),
+           "postproc.validation_data runs lbmcore, ~1 min)", "none"),
 }
 
 

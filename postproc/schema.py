@@ -34,14 +34,8 @@ class SchemaError(ValueError):
     """A raw output file does not follow the schema of docs/physics.md section 5."""
 
 
-# column -> kind: 'f' float64, 'i' int64, 'b' bool
-GRAINS = {"t": "f", "id": "i", "x": "f", "y": "f", "z": "f", "vx": "f", "vy": "f",
-          "vz": "f", "wx": "f", "wy": "f", "wz": "f", "r": "f", "fixed": "b"}
-CONTACTS = {"t": "f", "id1": "i", "id2": "i", "nx": "f", "ny": "f", "nz": "f",
-            "fn": "f", "ftx": "f", "fty": "f", "ftz": "f", "lx": "f", "ly": "f",
-            "lz": "f"}
-FLUID = {"t": "f", "z": "f", "p_f": "f", "ux": "f", "uy": "f", "uz": "f",
-         "solid_fraction": "f"}
+# column -> kind: 'f' float64, 'i' int64, 'b' bool (the run contract: immersed.rawschema)
+from immersed.rawschema import CONTACTS, FLUID, GRAINS  # noqa: E402
 PREP = {"n_removed": "i", "nu": "f"}
 
 # run.json keys postproc relies on (SI). See postproc/README.md.

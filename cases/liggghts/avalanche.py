@@ -69,7 +69,7 @@ if not BIN.exists():
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from immersed import bedio, provenance
+from immersed import bedio, provenance, rawschema, runjson
 
 from immersed import runsetup  # noqa: E402  (bed checks shared with the YADE case)
 
@@ -327,9 +327,7 @@ wall_run = time.time() - t_run0
 
 # ---------------------------------------------------------------- raw outputs
 t_conv0 = time.time()
-G_COLS = ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
-F_COLS = ["t", "z", "p_f", "ux", "uy", "uz", "solid_fraction"]
-C_COLS = ["t", "id1", "id2", "nx", "ny", "nz", "fn", "ftx", "fty", "ftz", "lx", "ly", "lz"]
+G_COLS, F_COLS, C_COLS = list(rawschema.GRAINS), list(rawschema.FLUID), list(rawschema.CONTACTS)
 Lxy = np.array([meta["L_x"], meta["L_y"]])
 
 
@@ -396,21 +394,16 @@ time_conv = time.time() - t_conv0
 
 ver = re.search(r"LIGGGHTS \(Version ([^)]*)\)", info["text"]) if info else None
 t_done = state["step"] * dt
-run = {
-    "status": "done", "backend": "liggghts", "profile": args.profile, "bed": str(args.bed),
-    "theta_deg": args.theta, "nu_0": nu0, "L_x": meta["L_x"], "L_y": meta["L_y"], "z_base": meta["z_base"],
-    "H_s": meta["H_s"], "N_mobile": meta["N_mobile"], "N_fixed": meta["N_fixed"], "d_mean": d_mean,
-    "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"], "gravity": list(gvec),
-    "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"], "kt": P["kt_over_kn"] * P["kn"],
-    "gamma_t": P["gamma_t"], "parameters": P, "t_end": t_done,
-    "derived": {"dt_DEM": dt, "dt_LBM": state.get("dt_LBM"), "substeps": state.get("substeps"), "tau": state.get("tau"),
+run = runjson.make(
+    "done", "liggghts", args.profile, args.bed, args.theta, nu0, meta | {"d_mean": d_mean}, P, gvec, t_done,
+    derived={"dt_DEM": dt, "dt_LBM": state.get("dt_LBM"), "substeps": state.get("substeps"), "tau": state.get("tau"),
                 "lattice": [int(round(meta["L_x"] / dx)), int(round(meta["L_y"] / dx)), nz], "dx": dx,
                 "d_over_dx": d_mean / dx, "z_top_fluid": z_top, "kappa": kappa, "sigma_zz_base": sigma_zz,
                 "max_mach_seen": state["max_mach"],
                 "pre_relaxation": {**state.get("relax", {}), "note": "dry, untilted, buoyant weight, run contact law, "
                                    "viscous damping (relax_block); then velocities zeroed and t = 0"}},
-    "versions": {"liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit,
-                 "git_commit": commit},
+    versions={"git_commit": commit, "liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit},
+) | {
     "wall_time_s": state["wall"] + time_conv,
     "wall_split_s": {"total": state["wall"] + time_conv, "fluid": state["time_fluid"],
                      "coupling": state["time_coupling"], "output": state["time_output"] + time_conv,

@@ -404,8 +404,8 @@ def convert(case, P, grains, mesh, dt, gc, ell):
             F.append(pd.DataFrame({"t": step * dt, "z": zc, "p_f": P["rho_f"] * mean(pk - p_hyd), "ux": mean(Uf[:, 0]),
                                    "uy": mean(Uf[:, 1]), "uz": mean(Uf[:, 2]), "solid_fraction": sf}))
     g = pd.concat(G, ignore_index=True)
-    f = pd.concat(F, ignore_index=True) if F else pd.DataFrame(columns=["t", "z", "p_f", "ux", "uy", "uz",
-                                                                      "solid_fraction"])
+    from immersed import rawschema
+    f = pd.concat(F, ignore_index=True) if F else pd.DataFrame(columns=list(rawschema.FLUID))
     g["id"] = g["id"].astype("int64")
     g["fixed"] = g["fixed"].astype(bool)
     return g, f
@@ -413,9 +413,8 @@ def convert(case, P, grains, mesh, dt, gc, ell):
 
 def empty_contacts():
     import pandas as pd
-    cols = ["t", "id1", "id2", "nx", "ny", "nz", "fn", "ftx", "fty", "ftz", "lx", "ly", "lz"]
-    df = pd.DataFrame({c: pd.Series(dtype="int64" if c in ("id1", "id2") else "float64") for c in cols})
-    return df
+    from immersed import rawschema
+    return pd.DataFrame({c: pd.Series(dtype="int64" if k == "i" else "float64") for c, k in rawschema.CONTACTS.items()})
 
 
 def openfoam_version():
@@ -491,19 +490,19 @@ def main(argv=None):
     commit = provenance.code_version()
     tile = P["tile"]
     gvec = [P["g"] * math.sin(theta), 0.0, -P["g"] * math.cos(theta)]
-    run = {
-        "status": "done", "backend": "openfoam", "profile": args.profile, "bed": str(args.bed),
-        "theta_deg": args.theta, "nu_0": nu0, "L_x": mesh["L_x"], "L_y": mesh["L_y"], "z_base": meta["z_base"],
-        "H_s": meta["H_s"], "N_mobile": meta["N_mobile"] * tile ** 2, "N_fixed": meta["N_fixed"] * tile ** 2,
-        "d_mean": meta["d_mean"], "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"],
-        "gravity": gvec, "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"],
-        "kt": P["kt_over_kn"] * P["kn"], "gamma_t": P["gamma_t"], "parameters": P, "t_end": n_end * dt,
+    from immersed import runjson
+    geometry = {"L_x": mesh["L_x"], "L_y": mesh["L_y"], "z_base": meta["z_base"], "H_s": meta["H_s"],
+                "N_mobile": meta["N_mobile"] * tile ** 2, "N_fixed": meta["N_fixed"] * tile ** 2,
+                "d_mean": meta["d_mean"]}
+    derived = {"dt_DEM": dt, "dt_CFD": dt, "substeps": 1, "mesh_cells": [mesh["nx"], mesh["ny"], mesh["nz"]],
+               "cell_size": [mesh["dx"], mesh["dy"], mesh["dz"]], "cell_over_d": mesh["dx"] / meta["d_mean"],
+               "z_top_fluid": mesh["z_top"], "kappa": kappa, "sigma_zz_base": sigma_zz,
+               "contact_duration_min_pair": t_contact, "contact_model": cp}
+    versions = {"git_commit": commit, "openfoam": openfoam_version(), "solver": "DPMFoam"}
+    run = runjson.make("done", "openfoam", args.profile, args.bed, args.theta, nu0, geometry, P, gvec, n_end * dt,
+                       derived, versions) | {
         "tile": tile, "bed_L_x": meta["L_x"], "bed_L_y": meta["L_y"], "settle_time": P["settle_time"],
         "nu_at_t0": bedio.bed_packing_fraction(g[g.t == 0], {**meta, "L_x": mesh["L_x"], "L_y": mesh["L_y"]}),
-        "derived": {"dt_DEM": dt, "dt_CFD": dt, "substeps": 1, "mesh_cells": [mesh["nx"], mesh["ny"], mesh["nz"]],
-                    "cell_size": [mesh["dx"], mesh["dy"], mesh["dz"]], "cell_over_d": mesh["dx"] / meta["d_mean"],
-                    "z_top_fluid": mesh["z_top"], "kappa": kappa, "sigma_zz_base": sigma_zz,
-                    "contact_duration_min_pair": t_contact, "contact_model": cp},
         "contacts": "not exposed: DPMFoam v1912 (pairCollision) keeps contact forces internal; contacts.parquet "
                     "is empty with the schema's columns",
         "buoyancy": "grains: the gravity particle force (rho_s - rho_f) V g (its factor 1 - rho_f/rho_s); fluid: "
@@ -513,7 +512,6 @@ def main(argv=None):
         "fixed_grains": "NOT held: the bed's base grains are ordinary grains (density rho_s) resting on a flat "
                         f"no-slip floor of friction mu_wall = {P['mu_wall']}; DPMFoam v1912 cannot hold a parcel in "
                         "place under gravity (cases/openfoam/NOTES.md); fixed = True marks them in the outputs",
-        "versions": {"openfoam": openfoam_version(), "solver": "DPMFoam", "git_commit": commit},
         "wall_time_s": wall, "wall_per_simulated_s": wall / (n_end * dt), "resumed": bool(resume),
     }
     bedio.write_json(out / "run.json", run)

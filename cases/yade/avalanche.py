@@ -56,7 +56,7 @@ P = runparams.load(args.profile, args.set, die)
 
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from immersed import bedio, provenance
+from immersed import bedio, provenance, rawschema, runjson
 from immersed import runsetup, yadescene
 
 bed, meta = runsetup.load_bed(args.bed, die)
@@ -201,9 +201,7 @@ def sample_contacts():
         rows_c.append(np.array(rows))
 
 
-G_COLS = ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
-F_COLS = ["t", "z", "p_f", "ux", "uy", "uz", "solid_fraction"]
-C_COLS = ["t", "id1", "id2", "nx", "ny", "nz", "fn", "ftx", "fty", "ftz", "lx", "ly", "lz"]
+G_COLS, F_COLS, C_COLS = list(rawschema.GRAINS), list(rawschema.FLUID), list(rawschema.CONTACTS)
 INT_COLS = {"id", "id1", "id2"}
 
 
@@ -300,20 +298,14 @@ def run_inputs(status):
     """run.json without the wall times: every input in SI and the derived numbers (docs/physics.md section 5).
     Written as checkpoint/run.json when the run starts (status "running", t_end the planned
     end, for monitor.py), and completed into run.json when it ends."""
-    return {
-        "status": status, "backend": "yade", "profile": args.profile, "bed": str(args.bed),
-        "theta_deg": args.theta, "nu_0": nu0, "L_x": meta["L_x"], "L_y": meta["L_y"], "z_base": meta["z_base"],
-        "H_s": meta["H_s"], "N_mobile": meta["N_mobile"], "N_fixed": meta["N_fixed"], "d_mean": d_mean,
-        "rho_s": P["rho_s"], "rho_f": P["rho_f"], "eta": P["eta"], "g": P["g"], "gravity": list(gvec),
-        "mu_s": P["mu_s"], "kn": P["kn"], "gamma_n": P["gamma_n"], "kt": P["kt_over_kn"] * P["kn"],
-        "gamma_t": P["gamma_t"], "parameters": P, "t_end": P["t_end"],
-        "derived": {"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
+    return runjson.make(
+        status, "yade", args.profile, args.bed, args.theta, nu0, meta | {"d_mean": d_mean}, P, gvec, P["t_end"],
+        derived={"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
                     "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
                                        "(immersed/yadescene.py relax); then all velocities zeroed and t = 0"}},
-        "versions": {"yade": yade_config.version, "engine": fluid.version, "git_commit": commit},
-    }
+        versions={"git_commit": commit, "yade": yade_config.version, "engine": fluid.version})
 
 
 ckpt.mkdir(parents=True, exist_ok=True)

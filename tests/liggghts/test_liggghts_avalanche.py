@@ -13,6 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from immersed import runjson
+
 from postproc.schema import raw_differences
 
 REPO = Path(__file__).resolve().parents[2]
@@ -46,8 +48,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     r = json.loads((a / "run.json").read_text())
     assert r["status"] == "done" and r["backend"] == "liggghts" and r["derived"]["d_over_dx"] == pytest.approx(10)
     assert r["derived"]["substeps"] == 23 and r["derived"]["tau"] > 0.5
-    for k in ["L_x", "L_y", "z_base", "H_s", "nu_0", "theta_deg", "d_mean", "rho_s", "rho_f", "eta", "g", "kappa"]:
-        assert k in r or k in r["derived"]
+    assert list(r)[:len(runjson.KEYS)] == list(runjson.KEYS) and "kappa" in r["derived"]   # the run contract
     g = pd.read_parquet(a / "grains.parquet")
     assert list(g.columns) == ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
     assert sorted(g.t.unique()) == pytest.approx([0, 0.001, 0.002, 0.003, 0.004, 0.005, 0.006], abs=1e-9)

@@ -47,6 +47,8 @@ def write_bed(folder, stem, rows, L, z_base, H_s, nu_0=0.5):
 
 def load(out):
     run = json.loads((Path(out) / "run.json").read_text())
+    from immersed import runjson
+    assert list(run)[:len(runjson.KEYS)] == list(runjson.KEYS)   # the run contract's key set
     g = pd.read_parquet(Path(out) / "grains.parquet")
     f = pd.read_parquet(Path(out) / "fluid_profiles.parquet")
     return run, g, f

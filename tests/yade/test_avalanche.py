@@ -10,6 +10,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from immersed import runjson
+
 from postproc.schema import raw_differences
 
 REPO = Path(__file__).resolve().parents[2]
@@ -65,8 +67,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     r = json.loads((a / "run.json").read_text())
     assert r["status"] == "done" and r["derived"]["d_over_dx"] == pytest.approx(10)
-    for k in ["L_x", "L_y", "z_base", "H_s", "nu_0", "theta_deg", "d_mean", "rho_s", "rho_f", "eta", "g"]:
-        assert k in r
+    assert list(r)[:len(runjson.KEYS)] == list(runjson.KEYS)   # the run contract's key set, every backend
     g = pd.read_parquet(a / "grains.parquet")
     assert list(g.columns) == ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
     assert sorted(g.t.unique()) == pytest.approx([0.001 * k for k in range(13)], abs=1e-9)

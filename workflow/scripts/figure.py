@@ -17,7 +17,8 @@ from postproc.figures import FIGURES as PP
 smk = snakemake  # noqa: F821
 os.environ.setdefault("OMP_NUM_THREADS", str(smk.threads))   # S3 runs lbmcore (OpenMP) here
 fig = smk.wildcards.fig
-caption, sel, missing = wfutil.FIGURES[fig]
+caption, sel = wfutil.FIGURES[fig]
+missing = "postproc has no function for this figure (postproc.figures.FIGURES)"
 out_base = str(smk.output[0])[: -len(".pdf")]
 key = str(int(fig)) if fig.isdigit() else fig
 runs = list(smk.params.runs)
