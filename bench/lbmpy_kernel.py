@@ -3,7 +3,7 @@ same magic parameter. Variants: streaming pattern 'pull' (two grids) or 'aa' (in
 and odd kernels), with pystencils' explicit SIMD vectorisation for the current CPU (AVX-512
 here) or without (compiler auto-vectorisation), OpenMP on. Only the bulk kernel is timed (no
 boundary handling; ours includes its periodic copies), compiled by pystencils' JIT.
-Needs lbmpy (bench only: build/bench-venv, see NOTES-perf.md)."""
+Needs lbmpy (bench only: build/bench-venv, see docs/performance.md)."""
 import time
 
 import numpy as np

@@ -1,4 +1,4 @@
-// Floor of a sphere-link pass that walks a precomputed link list (plugins/lbm/NOTES-perf.md,
+// Floor of a sphere-link pass that walks a precomputed link list (docs/performance.md,
 // session 10). The benchmark bed of bench_lbm.py (60 x 60 x 350 nodes + ghosts, 1000 spheres of
 // radius 5 dx on a BCC lattice of cell 12 dx, jitter 0.15 dx, x/y periodic): the links are the
 // pairs (fluid node x, direction q) with x + c_q inside a sphere, listed once before timing as

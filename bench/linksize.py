@@ -1,7 +1,7 @@
 """Cost of the sphere-link pass per link vs box height, from L3-resident to DRAM: bench_lbm.py's
 bed (radius 5 dx, BCC, solid fraction ~0.6) cut to the lower 70 % of a 60 x 60 x nz box.
 Tells whether the link pass is limited by memory (ns per link falls when the box fits the L3)
-or by the work per link (it does not: plugins/lbm/NOTES-perf.md, session 9).
+or by the work per link (it does not: docs/performance.md; the measurement in docs/results-log.md).
 usage: OMP_NUM_THREADS=1 containers/run python3 bench/linksize.py NZ [NZ ...]
        (lbmcore from PYTHONPATH: containers/run puts build/python there)"""
 import sys

@@ -2,7 +2,7 @@
 van der Hoef, Beetstra & Kuipers (J. Fluid Mech. 528, 233, 2005).
 
 This is the numerical check that sets the production boundary scheme of the sphere
-surfaces: a bed that drains too fast creeps too fast (docs/physics.md, section 8).
+surfaces: a bed that drains too fast creeps too fast (docs/physics.md, section 3).
 
 Problem. A periodic cube of fixed spheres (immersed/packing.py); the fluid is
 driven by a uniform body acceleration g along x, which on the fluid is the same as a mean

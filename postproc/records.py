@@ -1,5 +1,5 @@
 """Reduced per-run records: what the analysis of a run needs, small enough to commit
-(a few MB per run), made from its raw outputs (postproc/README.md).
+(a few MB per run), made from its raw outputs (docs/schema.md).
 
     python -m postproc.records RUN_DIR OUT_DIR
 

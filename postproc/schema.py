@@ -38,7 +38,7 @@ class SchemaError(ValueError):
 from immersed.rawschema import CONTACTS, FLUID, GRAINS  # noqa: E402
 PREP = {"n_removed": "i", "nu": "f"}
 
-# run.json keys postproc relies on (SI). See postproc/README.md.
+# run.json keys postproc relies on (SI). See docs/schema.md.
 RUN_REQUIRED = ("L_x", "L_y", "z_base", "H_s", "nu_0", "theta_deg", "d_mean",
                 "rho_s", "rho_f", "eta", "g")
 BED_REQUIRED = ("L_x", "L_y", "z_base", "H_s", "nu_0", "N_mobile", "N_fixed",
@@ -140,7 +140,7 @@ def _read_json(path: str, required: tuple[str, ...], name: str) -> dict[str, Any
     missing = [k for k in required if k not in meta]
     if missing:
         raise SchemaError(f"{name} ({path}): missing key(s) {missing}; postproc needs "
-                          f"{list(required)} (see postproc/README.md)")
+                          f"{list(required)} (see docs/schema.md)")
     for k in required:
         try:
             float(meta[k])

@@ -31,7 +31,7 @@ tension, as YADE's ViscEl law); base-base pairs excluded (YADE does not collide 
 bodies). Gravity g (sin theta, 0, -cos theta) by fix gravity; buoyancy -rho_f V g on every
 mobile grain by the fix; the fluid has no body force.
 
-Conventions of the raw output (postproc/README.md): positions unwrapped in x, y (dump xu
+Conventions of the raw output (docs/schema.md): positions unwrapped in x, y (dump xu
 yu); contact normal n from grain 1 to grain 2; fn > 0 repulsive; (fn n + ft) is the force
 of grain 1 on grain 2; branch vector l from 1 to 2, periodic-corrected. Bed frame: the flat
 floor z = 0 is the fluid's no-slip bottom; the fluid top (constant excess pressure 0) at

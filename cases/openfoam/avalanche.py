@@ -511,7 +511,7 @@ def main(argv=None):
                     "r_top = (L_x/2, ., z_top)",
         "fixed_grains": "NOT held: the bed's base grains are ordinary grains (density rho_s) resting on a flat "
                         f"no-slip floor of friction mu_wall = {P['mu_wall']}; DPMFoam v1912 cannot hold a parcel in "
-                        "place under gravity (cases/openfoam/NOTES.md); fixed = True marks them in the outputs",
+                        "place under gravity (cases/openfoam/README.md); fixed = True marks them in the outputs",
         "wall_time_s": wall, "wall_per_simulated_s": wall / (n_end * dt), "resumed": bool(resume),
     }
     bedio.write_json(out / "run.json", run)

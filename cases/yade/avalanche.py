@@ -24,7 +24,7 @@ written atomically (temporary file + rename), run.json last: a folder without ru
 (status done) is not a finished run; a run started from the bed removes an earlier attempt's
 outputs first.
 
-Conventions of the raw output (postproc/README.md): positions unwrapped in x, y; contact
+Conventions of the raw output (docs/schema.md): positions unwrapped in x, y; contact
 normal n from grain 1 to grain 2; fn > 0 repulsive; (fn n + ft) is the force of grain 1
 on grain 2; branch vector l from 1 to 2, periodic-corrected. Bed frame: the flat floor is
 z = 0 and is the fluid's no-slip bottom; the fluid top (constant excess pressure 0) is at

@@ -7,7 +7,7 @@ Definitions (also in plugins/lbm/README.md): K = F_SA / (6 pi eta a U_s) with
          problem (the body force on the fluid replaces -grad p; the series' force includes
          the mean-gradient force on the solid volume, which the body force does not give),
   a    = the nominal (input) radius, no hydrodynamic-radius calibration.
-The full error table is produced by bench/drag_table.py (see NOTES-issue3.md)."""
+The full error table is produced by bench/drag_table.py (table and tolerances: docs/validation.md)."""
 import numpy as np
 import pytest
 

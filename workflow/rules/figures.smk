@@ -1,6 +1,6 @@
 # One job per figure: results/{profile}/figures/fig{NN}.{pdf,png,csv} (+ .json: status
 # ok / placeholder / error, caption, inputs). Figures that postproc does not make yet
-# (postproc/NOTES.md) are labelled placeholders (postproc/figures/placeholder.py).
+# (postproc.figures.FIGURES) are labelled placeholders (postproc/figures/placeholder.py).
 
 
 rule figure:

@@ -18,7 +18,7 @@ kn_paper: 1.0e+6      # gamma_n = gamma_n_paper sqrt(kn / kn_paper): same restit
 gamma_n_paper: 0.57
 kappa_min: 1.0e+4
 dt_per_contact: 15    # dt = contact duration of the lightest pair / 15 (paper: ~12-15)
-damping_drop: 0.0     # NewtonIntegrator damping during the frictionless drop (0: denser, see NOTES)
+damping_drop: 0.0     # NewtonIntegrator damping during the frictionless drop (0: denser, cases/README.md)
 damping_relax: 0.2    # ... during the relaxations after friction is on
 base_area_fraction: 0.80
 gas_spacing: 1.05     # initial gas: jittered cubic lattice, spacing 1.05 d_max

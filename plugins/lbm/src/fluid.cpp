@@ -184,7 +184,7 @@ void Fluid::build_kernel() {
   kernel_isa();  // an invalid LBM_ISA is reported here, at setup
   // the sphere links: a separate pass over all layers before the pressure faces (default), or
   // with LBM_FUSED_LINKS=1 in the environment inside the kernel's sweep (sphere_boundary.hpp;
-  // not faster on the host measured, NOTES-perf.md), except with a pressure face on x or y
+  // not faster on the host measured, docs/performance.md), except with a pressure face on x or y
   // (it must see the links of every layer before the kernel; those of the layers next to a z
   // face are taken before the faces anyway, fused_layers)
   const char* env = std::getenv("LBM_FUSED_LINKS");

@@ -122,7 +122,7 @@ __attribute__((target("arch=x86-64-v4"))) void sum_links_v4(double* __restrict__
 // link order (deterministic). Per direction the populations read and written lie in a few
 // arrays at fixed offsets from the node, so a batch walks a handful of streams through memory
 // instead of all 19 arrays at once (1.4x / 2.3x faster than the node-by-node order on a
-// Skylake-SP with 1 / 2 threads, NOTES-perf.md). With BFL each link's incoming population is lowered by its sphere's mass
+// Skylake-SP with 1 / 2 threads, docs/performance.md). With BFL each link's incoming population is lowered by its sphere's mass
 // shift (bfl_mass_balance.hpp) and the excess over half-way and the link count are summed per
 // sphere. Stage 2 only reads slots that no link writes (f*_q at fluid nodes; the value read at
 // a solid x - c_q is discarded), so the order of the links changes no population.

@@ -35,7 +35,7 @@ namespace lbm {
 // or more are 2 MiB aligned and advised as transparent huge pages (MADV_HUGEPAGE; Linux's
 // default THP mode is "madvise"): with 4 KiB pages the 19 population arrays of a 1.3 M node
 // lattice span 47,000 pages, and the sphere links, which touch them at scattered nodes, then
-// miss the TLB on most loads (measured: see plugins/lbm/NOTES-perf.md).
+// miss the TLB on most loads (measured: see plugins/lbm/docs/performance.md).
 template <class T>
 struct AlignedAllocator {
   using value_type = T;
