@@ -30,7 +30,8 @@ import numpy as np
 from immersed.rawschema import RAW_FILES   # re-exported: the run contract
 
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
-           "refuse_mismatch", "unreadable_checkpoint", "clear_stale_outputs", "lock_folder", "open_run_folder"]
+           "refuse_mismatch", "unreadable_checkpoint", "clear_stale_outputs", "lock_folder", "open_run_folder",
+           "STATE_FILE", "commit_state", "read_state"]
 
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
 CHECKPOINT_MISMATCH = 65      # EX_DATAERR: the checkpoint belongs to another run
@@ -140,3 +141,28 @@ def open_run_folder(out: Path, ckpt: Path, ident: dict, resume: bool, die, prog:
         diffs = differences(ckpt, ident)
         if diffs:
             refuse_mismatch(prog, ckpt, diffs)
+
+
+STATE_FILE = "state.json"   # written last, atomically: the commit point of a checkpoint
+
+
+def commit_state(ckpt: Path, state: dict) -> None:
+    """Commit a checkpoint: write ckpt/state.json atomically, after every file it names."""
+    from immersed import bedio
+    bedio.write_json(Path(ckpt) / STATE_FILE, state)
+
+
+def read_state(ckpt: Path, prog: str, check=None) -> dict:
+    """The committed state of a checkpoint; a missing, unreadable or inconsistent state.json
+    (`check(state)` raising ValueError) ends the run with one line and exit 65
+    (unreadable_checkpoint)."""
+    try:
+        state = json.loads((Path(ckpt) / STATE_FILE).read_text())
+        if not isinstance(state, dict):
+            raise ValueError("not a JSON object")
+        if check is not None:
+            check(state)
+        return state
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        unreadable_checkpoint(prog, Path(ckpt), f"{STATE_FILE}: {e}")
+

@@ -38,7 +38,6 @@ floor z = 0 is the fluid's no-slip bottom; the fluid top (constant excess pressu
 z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
 """
 import glob
-import json
 import math
 import os
 import re
@@ -112,10 +111,10 @@ except Exception as e:  # noqa: BLE001  (ParameterError of the core)
 out = Path(args.out)
 ckpt = out / "checkpoint"
 work = out / "work"           # data file, input scripts, sample files, logs of the segments
-resume = args.resume and (ckpt / "state.json").exists()
+from immersed import runident  # noqa: E402  (run identity, folder lock)
+resume = args.resume and (ckpt / runident.STATE_FILE).exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
-from immersed import runident  # noqa: E402  (run identity, folder lock)
 
 ident = runident.identity(bed, meta, P, "liggghts", args.profile, args.theta)
 runident.open_run_folder(out, ckpt, ident, resume, die)   # one writer; every input is checked above
@@ -130,14 +129,12 @@ ckpt.mkdir(exist_ok=True)
 state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
          "max_mach": 0.0}
 if resume:
-    try:
-        state = json.loads((ckpt / "state.json").read_text())
-        if not (isinstance(state, dict) and isinstance(state.get("step"), int) and state["step"] >= 0):
+    def _check(s):
+        if not (isinstance(s.get("step"), int) and s["step"] >= 0):
             raise ValueError("no whole step count")
-        if state["step"] > 0 and not (ckpt / f"restart.{state['step']}").exists():
-            raise ValueError(f"restart.{state['step']} is missing")
-    except (OSError, ValueError) as e:
-        runident.unreadable_checkpoint("avalanche.py", ckpt, f"state.json: {e}")
+        if s["step"] > 0 and not (ckpt / f"restart.{s['step']}").exists():
+            raise ValueError(f"restart.{s['step']} is missing")
+    state = runident.read_state(ckpt, "avalanche.py", check=_check)
 
 
 def sample_step(path):
@@ -316,7 +313,7 @@ while state["step"] < n_end:
     state["segments"] += 1
     state["step"] = n0 + n
     if not last:
-        bedio.write_json(ckpt / "state.json", state)        # the commit point
+        runident.commit_state(ckpt, state)                  # the commit point
         for f in glob.glob(str(ckpt / "restart.*")) + glob.glob(str(ckpt / "fluid.*.lbm")):
             if int(re.search(r"\.(\d+)(\.lbm)?$", f).group(1)) < state["step"]:
                 os.unlink(f)

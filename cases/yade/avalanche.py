@@ -34,7 +34,6 @@ Before t = 0 the bed is relaxed dry and untilted under the run's contact law and
 buoyant weight (yadescene.relax: the preparation used softer contacts), then all
 velocities are zeroed and the clock reset.
 """
-import json
 import math
 import os
 import sys
@@ -80,7 +79,7 @@ ckpt = out / "checkpoint"
 ident = runident.identity(bed, meta, P, "yade", args.profile, args.theta)
 # A checkpoint is committed by writing state.json last (atomically); it names the scene
 # and fluid files of that checkpoint and the number of sample parts written before it.
-resume = args.resume and (ckpt / "state.json").exists()
+resume = args.resume and (ckpt / runident.STATE_FILE).exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
@@ -117,11 +116,8 @@ def load_checked(scene_file, fluid_file, refuse):
 
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
-    try:
-        state = json.loads((ckpt / "state.json").read_text())
-        scene_file, fluid_file, n_parts = ckpt / state["scene"], ckpt / state["fluid"], int(state["parts"])
-    except (OSError, ValueError, KeyError, TypeError) as e:
-        runident.unreadable_checkpoint("avalanche.py", ckpt, f"state.json: {e}")
+    state = runident.read_state(ckpt, "avalanche.py", check=lambda s: (s["scene"], s["fluid"], int(s["parts"])))
+    scene_file, fluid_file, n_parts = ckpt / state["scene"], ckpt / state["fluid"], int(state["parts"])
     load_checked(scene_file, fluid_file, lambda what: runident.unreadable_checkpoint("avalanche.py", ckpt, what))
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
         if int(part.name.split(".")[1]) >= n_parts:
@@ -242,7 +238,7 @@ def checkpoint():
     os.replace(ckpt / f".scene.{k:05d}.yade.gz", ckpt / f"scene.{k:05d}.yade.gz")
     state.update(scene=f"scene.{k:05d}.yade.gz", fluid=f"fluid.{k:05d}.lbm", wall=wall_before + time.time() - t_wall0,
                  t=O.time, iter=O.iter)
-    bedio.write_json(ckpt / "state.json", state)      # the commit point
+    runident.commit_state(ckpt, state)                # the commit point
     for f in old:
         if f:
             (ckpt / f).unlink(missing_ok=True)
