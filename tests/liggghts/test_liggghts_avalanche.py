@@ -1,6 +1,7 @@
-"""cases/liggghts/avalanche.py: raw outputs in the common schema, kill + resume identical
-to an uninterrupted run, bad inputs refused with one error line and no outputs, and the
-same first milliseconds as the YADE case on the same bed (same fluid core, same law)."""
+"""cases/liggghts/avalanche.py on the YADE case test's bed: raw outputs in the common
+schema, kill + resume identical to an uninterrupted run, bad inputs refused with one error
+line and no outputs, a fluid abort marks the run failed, no orphan after the driver is
+killed. (YADE against LIGGGHTS on the same beds: tests/plugins and figure S1.)"""
 import json
 import os
 import signal
