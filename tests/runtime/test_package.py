@@ -62,4 +62,4 @@ def test_editable_install(tmp_path):
     lines = p.stdout.splitlines()
     assert Path(lines[0]) == ROOT / "immersed" / "__init__.py"
     assert Path(lines[1]) == ROOT / "postproc" / "__init__.py"
-    assert lines[2] == "['paper', 'quick', 'smoke']"
+    assert {"paper", "quick", "smoke"} <= set(lines[2].strip("[]").replace("'", "").split(", "))

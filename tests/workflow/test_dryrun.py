@@ -28,6 +28,11 @@ def test_paper_grid_lists_16_runs_per_backend(tree):
     want = [("yade", f"0.{k}", "26") for k in range(56, 64)] + \
            [("yade", f"0.{k}", th) for th in ("24", "28") for k in range(60, 64)]
     assert runs == sorted(want)
+    # beds of the paper's preparation, runs with the campaign's run profile (config run_profile)
+    p = snakemake(tree, "-n", "-p", "--configfile", "workflow/config/paper.yaml")
+    assert "prepare.py --profile paper" in p.stdout
+    shells = [l for l in p.stdout.splitlines() if "immersed.run_backend" in l]
+    assert len(shells) == 16 and all("--profile campaign" in l for l in shells)
 
 
 def test_smoke_and_quick_dry_runs(tree):

@@ -1,7 +1,8 @@
 # paper: the grid of docs/physics.md section 5 / Mutabaruka et al. 2014 at paper size
 # (immersed/profiles/prepare/paper.yaml): nu0 0.56..0.63 at 26 deg, dense 0.60..0.63 also
 # at 24 and 28 deg = 16 runs per backend. theta_r from dry tilting tests (repose.py).
-profile: paper
+profile: paper                  # the paper's preparation (beds L = 6 d, H_s = 25 d)
+run_profile: campaign           # the campaign's runs: quick contacts, eta/10, c 6, r + 0.03 dx (immersed/profiles/run/campaign.yaml)
 backends: [yade]
 grid:
   - theta: 26

@@ -12,7 +12,8 @@ wfutil.validate_config(config, SCHEMA)   # readable messages (config path + expl
 validate(config, SCHEMA)                 # the same schema; fills the defaults
 wfutil.check_config(config)              # what a schema cannot say (backends implemented, ...)
 
-PROFILE = config["profile"]
+PROFILE = config["profile"]                       # preparation profile, results/<PROFILE>/
+RUN_PROFILE = config.get("run_profile", PROFILE)   # run profile of the runs and dry tilting tests
 BACKENDS = config["backends"]
 GRID = wfutil.grid(config)
 FIGS = wfutil.figure_list(config)
@@ -38,12 +39,12 @@ def prepare_parameters(wc):
 
 def run_parameters(wc):
     """The run profile's values that can change a run's outputs (wfutil.OUTPUT_NEUTRAL left out)."""
-    return wfutil.run_parameters(PROFILES, wc.backend, wc.profile)
+    return wfutil.run_parameters(PROFILES, wc.backend, RUN_PROFILE)
 
 
 def repose_parameters(wc):
     """A dry tilting test uses the YADE run profile's contact law and time step."""
-    return wfutil.run_parameters(PROFILES, "yade", wc.profile)
+    return wfutil.run_parameters(PROFILES, "yade", RUN_PROFILE)
 
 
 def run_inputs(backend, nu0, theta):

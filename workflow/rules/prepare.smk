@@ -32,6 +32,7 @@ rule repose:
     output:
         "results/{profile}/repose/nu{nu0}/repose.json",
     params:
+        run_profile=RUN_PROFILE,
         physics=repose_parameters,      # the YADE run profile's values (contact law, time step)
     log:
         "logs/{profile}/repose/nu{nu0}.log",
@@ -41,4 +42,4 @@ rule repose:
         runtime=res("repose", "runtime", 240),
     shell:
         "OMP_NUM_THREADS={threads} ${{IMMERSED_YADE:-yade}} -n -x cases/yade/repose.py --bed {input.bed}"
-        " --profile {wildcards.profile} --out $(dirname {output}) > {log} 2>&1"
+        " --profile {params.run_profile} --out $(dirname {output}) > {log} 2>&1"

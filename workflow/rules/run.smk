@@ -15,6 +15,7 @@ rule run:
         expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RUN_FILES),
     params:
         out=lambda wc, output: os.path.dirname(output[0]),
+        run_profile=RUN_PROFILE,
         physics=run_parameters,         # the run profile's values: a change reruns these runs
     log:
         "logs/{profile}/{backend}/nu{nu0}_th{theta}.log",
@@ -24,5 +25,5 @@ rule run:
         runtime=res("run", "runtime", 1440),
     shell:
         "OMP_NUM_THREADS={threads} python -m immersed.run_backend --backend {wildcards.backend}"
-        " --bed {input.bed} --profile {wildcards.profile} --theta {wildcards.theta}"
+        " --bed {input.bed} --profile {params.run_profile} --theta {wildcards.theta}"
         " --out {params.out} > {log} 2>&1"

@@ -12,7 +12,12 @@ properties:
   profile:
     type: string
     enum: [smoke, quick, paper]
-    x-message: "profile must be one of smoke, quick, paper (the parameter sets in cases/<backend>/profiles/)"
+    x-message: "profile must be one of smoke, quick, paper (the preparation profiles immersed/profiles/prepare/ and the results folder results/<profile>/)"
+  run_profile:
+    type: string
+    enum: [smoke, quick, paper, campaign]
+    x-message: "run_profile must be one of smoke, quick, paper, campaign (the run profiles immersed/profiles/run/)"
+    description: run profile of the runs and dry tilting tests (default the value of profile)
   backends:
     type: array
     minItems: 1
