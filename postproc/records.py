@@ -15,6 +15,11 @@ OUT_DIR gets, atomically (temporary folder renamed at the end):
 | `contact_series.csv` | per contact sample: t, Z, n_contacts, a_c, theta_c, theta_sigma, mu, sigma_zz |
 
 The raw grains and contacts files (every grain and contact at every sample) are not kept.
+
+`load_record(OUT_DIR)` reads a record back as a `schema.Run` whose analysis is the
+record's: the time series, the failure analysis recomputed from it, the slice profiles
+and the contact series. The figures accept it wherever they accept a run folder
+(`figures._common.as_run`), except those that draw individual grains (Fig. 3).
 """
 from __future__ import annotations
 
@@ -29,7 +34,9 @@ import numpy as np
 from . import failure, run_summary, schema
 from . import observables as ob
 
-__all__ = ["reduce_run"]
+__all__ = ["reduce_run", "is_record", "load_record", "RECORD_FILES"]
+
+RECORD_FILES = ("run.json", "timeseries.csv", "summary.json", "grain_profiles.parquet")   # always written
 
 
 def _clean(x):
@@ -74,6 +81,31 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return summ
+
+
+def is_record(folder: str) -> bool:
+    """A reduced record (its files, no raw grains file)."""
+    return all(os.path.isfile(os.path.join(folder, f)) for f in RECORD_FILES) and \
+        not os.path.exists(os.path.join(folder, "grains.parquet"))
+
+
+def load_record(folder: str) -> schema.Run:
+    """A record as a Run without raw grains or contacts (grains = contacts = None); its
+    analysis cache holds the record's time series and the failure analysis of it
+    (run_summary.analyse returns them), the slice profiles (every d) and the contact series."""
+    import pandas as pd
+    if not is_record(folder):
+        raise FileNotFoundError(f"{folder}: not a reduced record (needs {', '.join(RECORD_FILES)}, no grains.parquet)")
+    meta = schema.read_run_json(os.path.join(folder, "run.json"))
+    fpath = os.path.join(folder, "fluid_profiles.parquet")
+    fluid = schema.read_fluid_profiles(fpath) if os.path.exists(fpath) else None
+    run = schema.Run(folder, meta, None, None, fluid)
+    ts = pd.read_csv(os.path.join(folder, "timeseries.csv"))
+    run.extra["_analysis"] = {"ts": ts, "info": failure.analyse_failure(ts, meta, failure.RULES)}
+    cpath = os.path.join(folder, "contact_series.csv")
+    run.extra["record"] = {"grain_profiles": pd.read_parquet(os.path.join(folder, "grain_profiles.parquet")),
+                           "contact_series": pd.read_csv(cpath) if os.path.exists(cpath) else None}
+    return run
 
 
 if __name__ == "__main__":

@@ -20,7 +20,34 @@ plt.rcParams.update({"font.size": 10, "axes.labelsize": 10, "legend.fontsize": 8
 
 
 def as_run(r) -> Run:
-    return r if isinstance(r, Run) else load_run(str(r))
+    """A Run, a run folder (raw outputs) or a reduced record folder (postproc.records)."""
+    if isinstance(r, Run):
+        return r
+    from ..records import is_record, load_record
+    return load_record(str(r)) if is_record(str(r)) else load_run(str(r))
+
+
+def record(run: Run) -> dict | None:
+    """The reduced record's tables of a run read from a record (None for raw outputs)."""
+    return run.extra.get("record")
+
+
+def needs_grains(run: Run, what: str) -> None:
+    """ValueError naming the figure when `run` is a record (no raw grains)."""
+    if run.grains is None:
+        raise ValueError(f"{what} draws individual grains: it needs the raw grains file of {run.path}, "
+                         f"which a reduced record does not keep")
+
+
+def fine_profiles(run: Run) -> pd.DataFrame:
+    """Grain slice profiles on 4 d slices every d (observables.profiles(step=d); the record's)."""
+    rec = record(run)
+    if rec is not None:
+        return rec["grain_profiles"]
+    cache = run.extra.setdefault("_analysis", {})
+    if "fine_profiles" not in cache:
+        cache["fine_profiles"] = ob.profiles(run.grains, run.meta, step=run.d)
+    return cache["fine_profiles"]
 
 
 def save(fig, out_base: str, table: pd.DataFrame) -> dict[str, str]:
@@ -68,7 +95,17 @@ def slice_profiles(run: Run) -> tuple[pd.DataFrame, pd.DataFrame | None]:
     z = slice centre above the base (m). Cached on the Run object."""
     cache = run.extra.setdefault("_analysis", {})
     if "profiles" not in cache:
-        pr = ob.profiles(run.grains, run.meta)
+        rec = record(run)
+        if rec is not None:   # the default slices are every fourth of the record's (same thickness)
+            from ..slices import slice_centres
+            g = ob.geometry(run.meta)
+            c = slice_centres(g["H_s"], g["d"])
+            fine = rec["grain_profiles"]
+            zs = fine["z"].to_numpy(float)
+            keep = np.isclose(zs[:, None], c[None, :], rtol=0, atol=1e-9 * g["H_s"]).any(axis=1)
+            pr = fine[keep].reset_index(drop=True)
+        else:
+            pr = ob.profiles(run.grains, run.meta)
         fl = ob.fluid_profiles(run.fluid, run.meta) if run.fluid is not None and len(run.fluid) else None
         cache["profiles"] = (pr, fl)
     return cache["profiles"]

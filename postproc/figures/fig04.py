@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from .. import observables as ob
-from ._common import analyse, as_run, label_run, save
+from ._common import analyse, as_run, fine_profiles, label_run, save
 
 
 def _grid(df, col):
@@ -26,7 +26,7 @@ def make(run_loose, run_dense, out_base: str) -> dict:
     for j, run in enumerate(runs):
         d = run.d
         ts, info = analyse(run)
-        pr = ob.profiles(run.grains, run.meta, step=d)
+        pr = fine_profiles(run)   # 4 d slices every d
         maps = [("vx", pr, r"$v_x$ (m/s)", "viridis")]
         if run.fluid is not None and len(run.fluid):
             fl = run.fluid[run.fluid["z"] >= float(run.meta["z_base"])][["t", "z", "p_f"]].copy()

@@ -1,0 +1,68 @@
+"""Figures from reduced records (postproc.records) are the figures from the raw runs: every
+figure that does not draw individual grains plots the same numbers (its CSV) from a record
+folder as from the run folder it was reduced from; Fig. 3 (a snapshot of the grains) from
+a record is an error naming what is missing."""
+import numpy as np
+import pandas as pd
+import pytest
+
+from postproc import records, synthetic
+from postproc.figures import FIGURES, fig03
+
+NU0 = [0.57, 0.60, 0.62, 0.63]
+THETAS = [24.0, 26.0, 28.0]
+# every figure made from runs (not 2: the removal curve; not 3: grains; not S3: no runs)
+FROM_RUNS = ["5", "6", "7", "8", "9", "10", "11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21", "S1"]
+
+
+@pytest.fixture(scope="module")
+def folders(tmp_path_factory):
+    """The synthetic grid of runs (creep then failure of the dense beds, Eq. 42 for <R>), and
+    the record of each."""
+    base = tmp_path_factory.mktemp("grid")
+    raw = synthetic.make_grid(str(base / "raw"), THETAS, NU0)
+    rec = []
+    for r in raw:
+        out = str(base / "rec" / r.split("/")[-1])
+        records.reduce_run(r, out)
+        rec.append(out)
+    return raw, rec
+
+
+def _same_table(a: pd.DataFrame, b: pd.DataFrame, name: str):
+    assert list(a.columns) == list(b.columns) and len(a) == len(b), name
+    for c in a.columns:
+        if pd.api.types.is_numeric_dtype(a[c]) and pd.api.types.is_numeric_dtype(b[c]):
+            np.testing.assert_allclose(a[c].to_numpy(float), b[c].to_numpy(float), rtol=1e-9, atol=1e-12,
+                                       equal_nan=True, err_msg=f"{name}: column {c}")
+        else:
+            pd.testing.assert_series_equal(a[c], b[c], obj=f"{name}: column {c}")
+
+
+def test_record_is_a_record(folders):
+    raw, rec = folders
+    assert records.is_record(rec[0]) and not records.is_record(raw[0])
+    run = records.load_record(rec[0])
+    assert run.grains is None and run.contacts is None and run.fluid is not None
+
+
+@pytest.mark.parametrize("key", FROM_RUNS)
+def test_figure_from_records_equals_figure_from_raw_runs(folders, tmp_path, key):
+    raw, rec = folders
+    a = FIGURES[key](raw, str(tmp_path / "raw"))
+    b = FIGURES[key](rec, str(tmp_path / "rec"))
+    _same_table(pd.read_csv(a["csv"]), pd.read_csv(b["csv"]), f"fig {key}")
+
+
+def test_fig04_from_records(folders, tmp_path):
+    raw, rec = folders
+    i, j = 0, len(raw) - 1                      # the loosest and the densest bed (first theta)
+    a = FIGURES["4"](raw[i], raw[j], str(tmp_path / "raw"))
+    b = FIGURES["4"](rec[i], rec[j], str(tmp_path / "rec"))
+    _same_table(pd.read_csv(a["csv"]), pd.read_csv(b["csv"]), "fig 4")
+
+
+def test_fig03_from_a_record_names_what_is_missing(folders, tmp_path):
+    _, rec = folders
+    with pytest.raises(ValueError, match="raw grains"):
+        fig03.make([rec[0]], str(tmp_path / "fig03"))
