@@ -1,7 +1,7 @@
 # Entry points. `make demo` and `make test` run on a fresh machine (as root): they
 # build or reuse the Debian 13 runtime (containers/build-root) and run inside it.
 # Inside an image (Containerfile / Apptainer) call the *-inside targets directly.
-.PHONY: demo quick test build build-inside test-inside demo-inside quick-inside shell clean bench-venv bench-venv-inside
+.PHONY: demo quick test build build-inside test-inside demo-inside quick-inside shell clean bench-venv bench-venv-inside paper-figures paper-figures-inside
 
 demo:
 	containers/host-deps
@@ -18,6 +18,11 @@ test:
 build:
 	containers/host-deps
 	containers/run make build-inside
+
+# every figure and the report of the paper campaign from the committed records (no simulation)
+paper-figures:
+	containers/host-deps
+	containers/run make paper-figures-inside
 
 shell:
 	containers/host-deps
@@ -64,6 +69,13 @@ demo-inside: build-inside
 
 quick-inside: build-inside
 	snakemake -c $(JOBS) --configfile workflow/config/quick.yaml
+
+# the records of the campaign's set-up (records/paper/grid/*_eta0.0025_c6_rs0.03) -> results/paper/
+paper-figures-inside: build-inside
+	python -m immersed.records_tree --records records/paper/grid --set-up eta0.0025_c6_rs0.03 \
+	  --beds records/paper/beds_seed1 --repose records/paper/repose --base workflow/config/paper.yaml \
+	  --config results/paper-records.yaml
+	snakemake -c $(JOBS) --configfile results/paper-records.yaml
 
 clean:
 	rm -rf build build.configure.log

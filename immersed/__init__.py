@@ -11,5 +11,9 @@ Modules (no DEM code is imported at package import; YADE and lbmcore only where 
 - foamio      OpenFOAM field and cloud files (the OpenFOAM backend)
 - packing     random periodic sphere packings (permeability check)
 - lbmcases    the LBM core's validation cases and their analytic references
-- wfutil      names, grid and figure lists of the Snakemake workflow
+- rawschema   the raw output files and columns every backend writes
+- runjson     run.json's key set
+- wfutil      names, grid, figure lists and parameters of the Snakemake workflow
+- run_backend the workflow's restartable run of one case
+- records_tree  the workflow over committed records (make paper-figures)
 """

@@ -6,6 +6,7 @@ import os
 from snakemake.utils import validate
 
 from immersed import wfutil
+from postproc.records import RECORD_FILES
 
 SCHEMA = os.path.join(workflow.basedir, "workflow", "schemas", "config.schema.yaml")
 wfutil.validate_config(config, SCHEMA)   # readable messages (config path + explanation)
@@ -14,6 +15,7 @@ wfutil.check_config(config)              # what a schema cannot say (backends im
 
 PROFILE = config["profile"]                       # preparation profile, results/<PROFILE>/
 RUN_PROFILE = config.get("run_profile", PROFILE)   # run profile of the runs and dry tilting tests
+FROM_RECORDS = config.get("inputs", "raw") == "records"   # analyse committed records (immersed.records_tree)
 BACKENDS = config["backends"]
 GRID = wfutil.grid(config)
 FIGS = wfutil.figure_list(config)
@@ -48,9 +50,11 @@ def repose_parameters(wc):
 
 
 def run_inputs(backend, nu0, theta):
-    """The raw files of one run."""
+    """The files of one run the analysis reads: its raw outputs, or with config
+    `inputs: records` its reduced record (postproc.records), so that nothing is simulated."""
     d = wfutil.run_dir(PROFILE, backend, nu0, theta)
-    return [f"{d}/{f}" for f in wfutil.RUN_FILES]
+    files = RECORD_FILES if FROM_RECORDS else wfutil.RUN_FILES
+    return [f"{d}/{f}" for f in files]
 
 
 def figure_inputs(wc):

@@ -7,23 +7,25 @@
 # snapshots) survive a failed or killed job (snakemake deletes declared outputs only).
 
 
-rule run:
-    input:
-        bed="results/{profile}/beds/bed_nu{nu0}.parquet",
-        bedmeta="results/{profile}/beds/bed_nu{nu0}.json",
-    output:
-        expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RUN_FILES),
-    params:
-        out=lambda wc, output: os.path.dirname(output[0]),
-        run_profile=RUN_PROFILE,
-        physics=run_parameters,         # the run profile's values: a change reruns these runs
-    log:
-        "logs/{profile}/{backend}/nu{nu0}_th{theta}.log",
-    threads: res("run", "threads", 1)
-    resources:
-        mem_mb=res("run", "mem_mb", 8000),
-        runtime=res("run", "runtime", 1440),
-    shell:
-        "OMP_NUM_THREADS={threads} python -m immersed.run_backend --backend {wildcards.backend}"
-        " --bed {input.bed} --profile {params.run_profile} --theta {wildcards.theta}"
-        " --out {params.out} > {log} 2>&1"
+if not FROM_RECORDS:   # config inputs: records: the records are the inputs, nothing is simulated
+
+    rule run:
+        input:
+            bed="results/{profile}/beds/bed_nu{nu0}.parquet",
+            bedmeta="results/{profile}/beds/bed_nu{nu0}.json",
+        output:
+            expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RUN_FILES),
+        params:
+            out=lambda wc, output: os.path.dirname(output[0]),
+            run_profile=RUN_PROFILE,
+            physics=run_parameters,         # the run profile's values: a change reruns these runs
+        log:
+            "logs/{profile}/{backend}/nu{nu0}_th{theta}.log",
+        threads: res("run", "threads", 1)
+        resources:
+            mem_mb=res("run", "mem_mb", 8000),
+            runtime=res("run", "runtime", 1440),
+        shell:
+            "OMP_NUM_THREADS={threads} python -m immersed.run_backend --backend {wildcards.backend}"
+            " --bed {input.bed} --profile {params.run_profile} --theta {wildcards.theta}"
+            " --out {params.out} > {log} 2>&1"

@@ -13,6 +13,11 @@ properties:
     type: string
     enum: [smoke, quick, paper]
     x-message: "profile must be one of smoke, quick, paper (the preparation profiles immersed/profiles/prepare/ and the results folder results/<profile>/)"
+  inputs:
+    type: string
+    enum: [raw, records]
+    default: raw
+    x-message: "inputs must be raw (the runs' raw outputs) or records (reduced records, postproc.records: nothing is simulated)"
   run_profile:
     type: string
     enum: [smoke, quick, paper, campaign]

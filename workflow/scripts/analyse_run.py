@@ -6,15 +6,16 @@ from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
-from postproc import failure, run_summary, schema
+from postproc import failure, records, run_summary
 
 smk = snakemake  # noqa: F821
-run = schema.load_run(smk.params.run_dir)
+run = records.load_any(smk.params.run_dir)   # raw outputs, or a reduced record (config inputs: records)
 ts, _ = run_summary.analyse(run)
 m = run.meta
 out = {"backend": smk.wildcards.backend, "run_dir": smk.params.run_dir,
        "nu0_tag": smk.wildcards.nu0, "theta_tag": smk.wildcards.theta,
-       "N_mobile": int((~run.grains.loc[run.grains["t"] == run.grains["t"].min(), "fixed"]).sum())}
+       "N_mobile": run.meta.get("N_mobile") if run.grains is None else   # a record: run.json's
+       int((~run.grains.loc[run.grains["t"] == run.grains["t"].min(), "fixed"]).sum())}
 out |= run_summary.summary(run)
 out["rules"] = failure.RULES.as_dict()
 # numbers of run.json worth a line in the report, top level first, then run.json's "derived"

@@ -1,0 +1,124 @@
+"""The workflow over committed reduced records (`make paper-figures`): every figure and the
+report from records/, without simulating.
+
+    python -m immersed.records_tree --records records/paper/grid --set-up eta0.0025_c6_rs0.03 \\
+        --beds records/paper/beds_seed1 --repose records/paper/repose \\
+        --base workflow/config/paper.yaml --config results/paper-records.yaml
+    snakemake -c2 --configfile results/paper-records.yaml
+
+For every record folder named nu<nu0>_th<theta>_<set-up> (postproc.records) it links
+results/<profile>/<backend>/nu<nu0>_th<theta> to it, links the bed files and the removal
+curve of --beds into results/<profile>/beds/ and the dry tilting tests of --repose into
+results/<profile>/repose/, and writes a workflow config: the --base config with
+`inputs: records` (the analysis reads the records: no prepare, run or repose job), the grid
+of the records found, the dry tilting tests of its beds, and `figure_errors: placeholder`
+(a figure the records cannot support says so). An existing results folder that is not such
+a link is never replaced (one line, exit 2).
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+
+import yaml
+
+PROG = "records_tree.py"
+
+
+def die(msg: str) -> None:
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def find_records(records: str, set_up: str) -> list[tuple[str, str, str]]:
+    """(nu0 tag, theta tag, folder) of every record nu<nu0>_th<theta>_<set_up> in `records`."""
+    from postproc.records import is_record
+    pat = re.compile(r"nu(0\.\d{2,3})_th(\d+(?:\.\d+)?)_" + re.escape(set_up) + r"$")
+    out = []
+    for name in sorted(os.listdir(records)):
+        m = pat.match(name)
+        if m and is_record(os.path.join(records, name)):
+            out.append((m.group(1), m.group(2), os.path.join(records, name)))
+    return out
+
+
+def link(target: str, name: str) -> None:
+    """Symlink name -> target (relative); an existing link is replaced, anything else refused."""
+    if os.path.lexists(name):
+        if not os.path.islink(name):
+            die(f"{name} exists and is not a link to a record: move it away first (it may hold raw outputs)")
+        os.unlink(name)
+    os.makedirs(os.path.dirname(name), exist_ok=True)
+    os.symlink(os.path.relpath(target, os.path.dirname(name)), name)
+
+
+def build(records: str, set_up: str, beds: str, repose: str | None, base: str, config_out: str,
+          backend: str = "yade") -> dict:
+    from immersed import wfutil
+    for path, what in ((records, "--records"), (beds, "--beds"), (base, "--base")):
+        if not os.path.exists(path):
+            die(f"{what}: no such file or folder '{path}'")
+    found = find_records(records, set_up)
+    if not found:
+        die(f"--records: no record named nu<nu0>_th<theta>_{set_up} in {records}")
+    with open(base) as fh:
+        cfg = yaml.safe_load(fh)
+    prof = cfg["profile"]
+    grid: dict[str, list[float]] = {}
+    for nu, th, folder in found:
+        link(folder, wfutil.run_dir(prof, backend, nu, th))
+        grid.setdefault(th, []).append(float(nu))
+    bed_tags = sorted({nu for nu, _, _ in found})
+    for nu in bed_tags:
+        for ext in ("parquet", "json"):
+            src = os.path.join(beds, f"bed_nu{nu}.{ext}")
+            if not os.path.exists(src):
+                die(f"--beds: {src} is missing (the bed of a record)")
+            link(src, wfutil.bed_file(prof, nu, ext))
+    link(os.path.join(beds, "removal_curve.csv"), f"results/{prof}/beds/removal_curve.csv")
+    cfg["inputs"] = "records"
+    cfg["backends"] = [backend]
+    cfg["grid"] = [{"theta": float(th), "nu0": sorted(v)} for th, v in sorted(grid.items(), key=lambda kv: float(kv[0]))]
+    ths = [float(th) for th in grid]
+    if float(cfg.get("theta_main", 26)) not in ths:
+        cfg["theta_main"] = min(ths, key=lambda t: abs(t - float(cfg.get("theta_main", 26))))
+    cfg["figure_errors"] = "placeholder"
+    rep = cfg.get("repose", {})
+    if rep.get("enabled") and repose:
+        have = [v for v in rep.get("nu0", []) if wfutil.nu_tag(v) in bed_tags and
+                os.path.exists(os.path.join(repose, f"nu{wfutil.nu_tag(v)}", "repose.json"))]
+        for v in have:
+            t = wfutil.nu_tag(v)
+            link(os.path.join(repose, f"nu{t}", "repose.json"), f"results/{prof}/repose/nu{t}/repose.json")
+        cfg["repose"] = {"enabled": bool(have), "nu0": have} if have else {"enabled": False}
+    else:
+        cfg["repose"] = {"enabled": False}
+    d = os.path.dirname(config_out)
+    if d:
+        os.makedirs(d, exist_ok=True)
+    with open(config_out + ".tmp", "w") as fh:
+        fh.write(f"# written by python -m immersed.records_tree from {base} and the records in {records}\n")
+        yaml.safe_dump(cfg, fh, sort_keys=False)
+    os.replace(config_out + ".tmp", config_out)
+    return cfg
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.split("\n\n")[0])
+    ap.add_argument("--records", required=True, help="folder of record folders nu<nu0>_th<theta>_<set-up>")
+    ap.add_argument("--set-up", required=True, help="the records' name suffix, e.g. eta0.0025_c6_rs0.03")
+    ap.add_argument("--beds", required=True, help="folder of the beds and removal curve (records/paper/beds_seed1)")
+    ap.add_argument("--repose", default=None, help="folder of the dry tilting tests nu<nu0>/repose.json")
+    ap.add_argument("--base", required=True, help="workflow config to start from (workflow/config/paper.yaml)")
+    ap.add_argument("--config", required=True, help="workflow config to write")
+    a = ap.parse_args(argv)
+    cfg = build(a.records, a.set_up, a.beds, a.repose, a.base, a.config)
+    n = sum(len(g["nu0"]) for g in cfg["grid"])
+    print(f"{PROG}: {n} records linked under results/{cfg['profile']}/; config {a.config}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,70 @@
+"""`make paper-figures`: the workflow over reduced records (config inputs: records, set up by
+immersed.records_tree) makes the figures and the report from the records alone: no prepare,
+run or repose job is planned or run, the figures it can make are made, and one that needs
+the raw grains (Fig. 3) is a labelled error, not a crash."""
+import json
+import os
+import subprocess
+import sys
+
+import yaml
+
+from wf_helpers import config_of, job_counts, make_tree, snakemake
+
+from immersed import wfutil
+from postproc import records, synthetic
+
+SET_UP = "eta0.0025_c6_rs0.03"
+
+
+def test_figures_and_report_from_records_only(tmp_path):
+    tree = make_tree(tmp_path / "wf")
+    # records of a synthetic 2-angle grid, named as the campaign's, and their beds
+    raw = synthetic.make_grid(str(tmp_path / "raw"), [26.0, 28.0], [0.57, 0.62])
+    rec_dir, beds = tmp_path / "records", tmp_path / "beds"
+    beds.mkdir()
+    for r in raw:
+        nu, th = os.path.basename(r)[2:].split("_th")
+        tag = wfutil.nu_tag(float(nu))
+        records.reduce_run(r, str(rec_dir / f"nu{tag}_th{float(th):g}_{SET_UP}"))
+        meta = json.load(open(os.path.join(r, "run.json")))
+        synthetic.make_bed(meta)[["id", "x", "y", "z", "r", "fixed"]].to_parquet(beds / f"bed_nu{tag}.parquet")
+        (beds / f"bed_nu{tag}.json").write_text(json.dumps({k: meta[k] for k in ("L_x", "L_y", "z_base", "H_s",
+                                                                              "nu_0", "d_mean")}))
+    synthetic.make_prep_history(n_steps=60).to_csv(beds / "removal_curve.csv", index=False)
+    base = config_of("smoke") | {"figures": ["02", "03", "05", "06", "18"]}
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(base))
+
+    p = subprocess.run([sys.executable, "-m", "immersed.records_tree", "--records", str(rec_dir), "--set-up", SET_UP,
+                        "--beds", str(beds), "--base", str(tmp_path / "base.yaml"), "--config", "records.yaml"],
+                       cwd=tree, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    cfg = yaml.safe_load(open(os.path.join(tree, "records.yaml")))
+    assert cfg["inputs"] == "records" and cfg["backends"] == ["yade"]
+    assert cfg["grid"] == [{"theta": 26.0, "nu0": [0.57, 0.62]}, {"theta": 28.0, "nu0": [0.62]}] or \
+        cfg["grid"] == [{"theta": 26.0, "nu0": [0.57, 0.62]}, {"theta": 28.0, "nu0": [0.57, 0.62]}]
+
+    plan = job_counts(snakemake(tree, "-n", "--configfile", "records.yaml").stdout)
+    assert not {"prepare", "run", "repose"} & set(plan), plan
+    assert plan["analyse_run"] == 4 and plan["figure"] == 5 and plan["report"] == 1
+
+    snakemake(tree, "-c1", "--configfile", "records.yaml")
+    figs = os.path.join(tree, "results", "smoke", "figures")
+    status = {f: json.load(open(os.path.join(figs, f"fig{f}.json")))["status"] for f in base["figures"]}
+    assert status == {"02": "ok", "03": "error", "05": "ok", "06": "ok", "18": "ok"}, status
+    assert "raw grains" in json.load(open(os.path.join(figs, "fig03.json")))["reason"]
+    assert os.path.getsize(os.path.join(tree, "results", "smoke", "report.md")) > 1000
+
+
+def test_results_that_are_not_links_are_never_replaced(tmp_path):
+    tree = make_tree(tmp_path / "wf")
+    raw = synthetic.make_grid(str(tmp_path / "raw"), [26.0], [0.57])
+    rec_dir = tmp_path / "records"
+    records.reduce_run(raw[0], str(rec_dir / f"nu0.57_th26_{SET_UP}"))
+    os.makedirs(os.path.join(tree, "results", "smoke", "yade", "nu0.57_th26"))   # raw outputs would live here
+    (tmp_path / "base.yaml").write_text(yaml.safe_dump(config_of("smoke")))
+    p = subprocess.run([sys.executable, "-m", "immersed.records_tree", "--records", str(rec_dir), "--set-up", SET_UP,
+                        "--beds", str(tmp_path), "--base", str(tmp_path / "base.yaml"), "--config", "r.yaml"],
+                       cwd=tree, capture_output=True, text=True)
+    assert p.returncode == 2 and p.stderr.startswith("records_tree.py: error:") and "not a link" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
