@@ -34,7 +34,7 @@ import numpy as np
 from . import failure, run_summary, schema
 from . import observables as ob
 
-__all__ = ["reduce_run", "is_record", "load_record", "RECORD_FILES"]
+__all__ = ["reduce_run", "is_record", "load_record", "load_any", "RECORD_FILES"]
 
 RECORD_FILES = ("run.json", "timeseries.csv", "summary.json", "grain_profiles.parquet")   # always written
 
@@ -106,6 +106,11 @@ def load_record(folder: str) -> schema.Run:
     run.extra["record"] = {"grain_profiles": pd.read_parquet(os.path.join(folder, "grain_profiles.parquet")),
                            "contact_series": pd.read_csv(cpath) if os.path.exists(cpath) else None}
     return run
+
+
+def load_any(folder: str) -> schema.Run:
+    """A run folder with raw outputs (schema.load_run) or a reduced record (load_record)."""
+    return load_record(folder) if is_record(folder) else schema.load_run(folder)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ import pandas as pd  # noqa: E402
 
 from .. import observables as ob  # noqa: E402
 from .. import run_summary  # noqa: E402
-from ..schema import Run, load_run  # noqa: E402
+from ..schema import Run  # noqa: E402
 
 plt.rcParams.update({"font.size": 10, "axes.labelsize": 10, "legend.fontsize": 8,
                      "figure.dpi": 100})
@@ -23,8 +23,8 @@ def as_run(r) -> Run:
     """A Run, a run folder (raw outputs) or a reduced record folder (postproc.records)."""
     if isinstance(r, Run):
         return r
-    from ..records import is_record, load_record
-    return load_record(str(r)) if is_record(str(r)) else load_run(str(r))
+    from ..records import load_any
+    return load_any(str(r))
 
 
 def record(run: Run) -> dict | None:
