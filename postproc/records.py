@@ -13,13 +13,14 @@ OUT_DIR gets, atomically (temporary folder renamed at the end):
 | `grain_profiles.parquet` | observables.profiles on 4 d slices every d: t, z, z_mean, nu, vx, vy, vz |
 | `fluid_profiles.parquet` | the raw fluid profiles (one row per lattice layer per sample) |
 | `contact_series.csv` | per contact sample: t, Z, n_contacts, a_c, theta_c, theta_sigma, mu, sigma_zz |
+| `snapshot.parquet` | Fig. 3's numbers at its default time (figures.fig03.snapshot): every grain, the strongest contacts, p_f(z) |
 
 The raw grains and contacts files (every grain and contact at every sample) are not kept.
 
 `load_record(OUT_DIR)` reads a record back as a `schema.Run` whose analysis is the
 record's: the time series, the failure analysis recomputed from it, the slice profiles
 and the contact series. The figures accept it wherever they accept a run folder
-(`figures._common.as_run`), except those that draw individual grains (Fig. 3).
+(`figures._common.as_run`); Fig. 3 at its default time only (the record's snapshot).
 """
 from __future__ import annotations
 
@@ -74,6 +75,8 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
             s = ob.stress_series(run.contacts, run.grains, run.meta)
             c = z.merge(f[["t", "a_c", "theta_c"]], on="t").merge(s[["t", "theta_sigma", "mu", "sigma_zz"]], on="t")
             c.to_csv(os.path.join(tmp, "contact_series.csv"), index=False)
+        from .figures import fig03
+        fig03.snapshot(run).to_parquet(os.path.join(tmp, "snapshot.parquet"), index=False)
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir)
         os.replace(tmp, out_dir)
@@ -103,8 +106,10 @@ def load_record(folder: str) -> schema.Run:
     ts = pd.read_csv(os.path.join(folder, "timeseries.csv"))
     run.extra["_analysis"] = {"ts": ts, "info": failure.analyse_failure(ts, meta, failure.RULES)}
     cpath = os.path.join(folder, "contact_series.csv")
+    spath = os.path.join(folder, "snapshot.parquet")
     run.extra["record"] = {"grain_profiles": pd.read_parquet(os.path.join(folder, "grain_profiles.parquet")),
-                           "contact_series": pd.read_csv(cpath) if os.path.exists(cpath) else None}
+                           "contact_series": pd.read_csv(cpath) if os.path.exists(cpath) else None,
+                           "snapshot": pd.read_parquet(spath) if os.path.exists(spath) else None}
     return run
 
 

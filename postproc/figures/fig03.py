@@ -21,7 +21,7 @@ from matplotlib import colors
 from matplotlib.ticker import MaxNLocator
 from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: F401  (registers 3d)
 
-from ._common import analyse, as_run, label_run, needs_grains, save
+from ._common import analyse, as_run, label_run, needs_grains, record, save
 
 
 def _nearest(values, t):
@@ -74,8 +74,12 @@ def snapshot(run, t=None, max_contacts=1500) -> pd.DataFrame:
 
 def make(runs, out_base: str, t=None, max_contacts: int = 1500) -> dict:
     run = as_run(runs[0] if isinstance(runs, (list, tuple)) else runs)
-    needs_grains(run, "Fig. 3 (snapshot)")
-    tab = snapshot(run, t, max_contacts)
+    rec = record(run)
+    if rec is not None and rec.get("snapshot") is not None and t is None:
+        tab = rec["snapshot"]                     # a reduced record: the snapshot it keeps
+    else:
+        needs_grains(run, "Fig. 3 (snapshot)" if t is None else f"Fig. 3 at t = {t} s")
+        tab = snapshot(run, t, max_contacts)
     m, d = run.meta, run.d
     fig = plt.figure(figsize=(8.0, 5.0))
     ax = fig.add_axes([0.0, 0.04, 0.56, 0.86], projection="3d")

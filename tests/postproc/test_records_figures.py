@@ -11,8 +11,8 @@ from postproc.figures import FIGURES, fig03
 
 NU0 = [0.57, 0.60, 0.62, 0.63]
 THETAS = [24.0, 26.0, 28.0]
-# every figure made from runs (not 2: the removal curve; not 3: grains; not S3: no runs)
-FROM_RUNS = ["5", "6", "7", "8", "9", "10", "11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21", "S1"]
+# every figure made from runs (not 2: the removal curve; not S3: no runs; 4: two runs)
+FROM_RUNS = ["3", "5", "6", "7", "8", "9", "10", "11", "12", "13", "14", "15", "16", "17", "18", "19", "20", "21", "S1"]
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +62,14 @@ def test_fig04_from_records(folders, tmp_path):
     _same_table(pd.read_csv(a["csv"]), pd.read_csv(b["csv"]), "fig 4")
 
 
-def test_fig03_from_a_record_names_what_is_missing(folders, tmp_path):
+def test_fig03_from_a_record_without_its_snapshot_names_what_is_missing(folders, tmp_path):
+    import os
+    import shutil
     _, rec = folders
+    bare = str(tmp_path / "bare")
+    shutil.copytree(rec[0], bare)
+    os.remove(os.path.join(bare, "snapshot.parquet"))      # a record made before snapshots were kept
     with pytest.raises(ValueError, match="raw grains"):
-        fig03.make([rec[0]], str(tmp_path / "fig03"))
+        fig03.make([bare], str(tmp_path / "fig03"))
+    with pytest.raises(ValueError, match="raw grains"):       # another time than the one it keeps
+        fig03.make([rec[0]], str(tmp_path / "fig03t"), t=0.1)

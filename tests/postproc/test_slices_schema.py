@@ -116,7 +116,7 @@ def test_reduced_record_of_a_run(tmp_path):
     s = records.reduce_run(str(run_dir), str(out))
     assert sorted(p.name for p in out.iterdir()) == sorted(
         ["run.json", "timeseries.csv", "summary.json", "grain_profiles.parquet", "fluid_profiles.parquet",
-         "contact_series.csv"])
+         "contact_series.csv", "snapshot.parquet"])
     assert (out / "run.json").read_bytes() == (run_dir / "run.json").read_bytes()
     ts, _ = run_summary.analyse(schema.load_run(str(run_dir)))
     back = pd.read_csv(out / "timeseries.csv")

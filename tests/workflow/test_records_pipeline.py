@@ -1,7 +1,7 @@
 """`make paper-figures`: the workflow over reduced records (config inputs: records, set up by
 immersed.records_tree) makes the figures and the report from the records alone: no prepare,
-run or repose job is planned or run, the figures it can make are made, and one that needs
-the raw grains (Fig. 3) is a labelled error, not a crash."""
+run or repose job is planned or run, and the figures are made (Fig. 3 from the snapshot a
+record keeps)."""
 import json
 import os
 import subprocess
@@ -51,8 +51,7 @@ def test_figures_and_report_from_records_only(tmp_path):
     snakemake(tree, "-c1", "--configfile", "records.yaml")
     figs = os.path.join(tree, "results", "smoke", "figures")
     status = {f: json.load(open(os.path.join(figs, f"fig{f}.json")))["status"] for f in base["figures"]}
-    assert status == {"02": "ok", "03": "error", "05": "ok", "06": "ok", "18": "ok"}, status
-    assert "raw grains" in json.load(open(os.path.join(figs, "fig03.json")))["reason"]
+    assert status == {"02": "ok", "03": "ok", "05": "ok", "06": "ok", "18": "ok"}, status
     assert os.path.getsize(os.path.join(tree, "results", "smoke", "report.md")) > 1000
 
 
