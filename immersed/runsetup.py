@@ -8,10 +8,9 @@ import numpy as np
 from immersed import bedio
 
 
-def load_bed(path, die):
-    """(grains, meta) of a bed file, checked: exists, readable, 0 < nu_0 <= 0.7405, no
-    grain overlapping the base or another grain by more than a radius, nu_0 that of the
-    grains (bedio.check_nu_0)."""
+def read_bed_checked(path, die):
+    """(grains, meta) of a bed file that exists, reads in the common bed format
+    (bedio.read_bed) and has 0 < nu_0 <= 0.7405; otherwise one line through `die`."""
     if not (Path(path).exists() or Path(str(Path(path).with_suffix("")) + ".json").exists()):
         die(f"--bed: no such bed file '{path}' (prepare it with cases/yade/prepare.py)")
     try:
@@ -20,6 +19,14 @@ def load_bed(path, die):
         die(f"--bed '{path}': {e}")
     if not 0 < meta["nu_0"] <= 0.7405:
         die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
+    return bed, meta
+
+
+def load_bed(path, die):
+    """(grains, meta) of a bed file, checked: read_bed_checked, then no grain overlapping the
+    base or another grain by more than a radius, and nu_0 that of the grains
+    (bedio.check_nu_0)."""
+    bed, meta = read_bed_checked(path, die)
     check_overlaps(bed, meta, die)
     try:
         bedio.check_nu_0(bed, meta)

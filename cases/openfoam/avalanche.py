@@ -79,7 +79,6 @@ def check_bed(path, P):
     """Read and check the bed against the mesh it will get; returns (grains, meta, mesh)."""
     import numpy as np
     import pandas as pd
-    from immersed import bedio
     p = Path(path)
     stem = p.with_suffix("") if p.suffix in (".parquet", ".csv", ".json") else p
     if not Path(f"{stem}.json").exists() or not (Path(f"{stem}.parquet").exists() or Path(f"{stem}.csv").exists()):
@@ -119,12 +118,8 @@ def check_bed(path, P):
         i = int(np.flatnonzero(out)[0])
         die(f"--bed '{path}': grain {int(raw['id'].iloc[i])} at ({x[i]:.4g}, {y[i]:.4g}, {z[i]:.4g}) m, r = {r[i]:.3g} m "
             f"lies outside the mesh [0, {meta['L_x']:.4g}) x [0, {meta['L_y']:.4g}) x [0, {z_top:.4g}] m")
-    try:
-        grains, meta = bedio.read_bed(path)
-    except (ValueError, FileNotFoundError, KeyError) as e:
-        die(f"--bed '{path}': {e}")
-    if not 0 < meta["nu_0"] <= 0.7405:
-        die(f"bed nu_0 = {meta['nu_0']} must be in (0, 0.7405] (0.7405: densest sphere packing)")
+    from immersed import runsetup
+    grains, meta = runsetup.read_bed_checked(path, die)   # format, nu_0 range (not its grains': see README)
     n = P["cells_per_L"] * tile
     mesh = {"L_x": Lx, "L_y": Ly, "z_top": z_top, "nx": n, "ny": n, "nz": nz,
             "dx": Lx / n, "dy": Ly / n, "dz": z_top / nz}
