@@ -38,7 +38,7 @@ __all__ = [
     "running_median", "values_at", "time_series",
     "inertial_number", "mean_grain_mass", "coordination_number", "fabric_xz",
     "fabric_series", "granular_stress", "principal_direction_xz", "stress_series",
-    "fluid_profiles", "pf_base",
+    "contact_series", "fluid_profiles", "pf_base",
 ]
 
 
@@ -316,6 +316,15 @@ def stress_series(contacts: pd.DataFrame, grains: pd.DataFrame, meta: dict,
         rows.append((t, S[0, 0], S[2, 2], S[0, 2], S[2, 0], p["s1"], p["s3"], p["theta"], mu))
     return pd.DataFrame(rows, columns=["t", "sigma_xx", "sigma_zz", "sigma_xz", "sigma_zx",
                                        "s1", "s3", "theta_sigma", "mu"])
+
+
+def contact_series(contacts: pd.DataFrame, grains: pd.DataFrame, meta: dict) -> pd.DataFrame:
+    """Per contact sample: t, Z, n_contacts (coordination_number), a_c, theta_c
+    (fabric_series), theta_sigma, mu, sigma_zz (stress_series)."""
+    z = coordination_number(contacts, grains)
+    f = fabric_series(contacts, grains)
+    s = stress_series(contacts, grains, meta)
+    return z.merge(f[["t", "a_c", "theta_c"]], on="t").merge(s[["t", "theta_sigma", "mu", "sigma_zz"]], on="t")
 
 
 def fluid_profiles(fluid: pd.DataFrame, meta: dict, thickness: float | None = None,

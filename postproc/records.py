@@ -65,17 +65,13 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
         ts.to_csv(os.path.join(tmp, "timeseries.csv"), index=False)
         with open(os.path.join(tmp, "summary.json"), "w") as fh:
             json.dump(_clean(summ), fh, indent=1)
-        ob.profiles(run.grains, run.meta, step=run.d).to_parquet(os.path.join(tmp, "grain_profiles.parquet"),
-                                                                 index=False)
+        from .figures import _common, fig03
+        _common.fine_profiles(run).to_parquet(os.path.join(tmp, "grain_profiles.parquet"), index=False)
         if run.fluid is not None:
             run.fluid.to_parquet(os.path.join(tmp, "fluid_profiles.parquet"), index=False)
         if run.contacts is not None and len(run.contacts):
-            z = ob.coordination_number(run.contacts, run.grains)
-            f = ob.fabric_series(run.contacts, run.grains)
-            s = ob.stress_series(run.contacts, run.grains, run.meta)
-            c = z.merge(f[["t", "a_c", "theta_c"]], on="t").merge(s[["t", "theta_sigma", "mu", "sigma_zz"]], on="t")
-            c.to_csv(os.path.join(tmp, "contact_series.csv"), index=False)
-        from .figures import fig03
+            ob.contact_series(run.contacts, run.grains, run.meta).to_csv(os.path.join(tmp, "contact_series.csv"),
+                                                                        index=False)
         fig03.snapshot(run).to_parquet(os.path.join(tmp, "snapshot.parquet"), index=False)
         if os.path.isdir(out_dir):
             shutil.rmtree(out_dir)

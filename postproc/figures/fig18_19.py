@@ -19,12 +19,9 @@ def contact_series(run) -> pd.DataFrame:
         if rec is not None:   # the record's contact series (postproc.records)
             if rec["contact_series"] is None:
                 raise ValueError(f"{run.path}: the record has no contact series (a run without contacts)")
-            df = rec["contact_series"][["t", "Z", "n_contacts", "a_c", "theta_c", "theta_sigma"]].copy()
+            df = rec["contact_series"].copy()
         else:
-            z = ob.coordination_number(run.contacts, run.grains)
-            f = ob.fabric_series(run.contacts, run.grains)
-            s = ob.stress_series(run.contacts, run.grains, run.meta)
-            df = z.merge(f[["t", "a_c", "theta_c"]], on="t").merge(s[["t", "theta_sigma"]], on="t")
+            df = ob.contact_series(run.contacts, run.grains, run.meta)
         df["eps_zx"] = np.interp(df["t"], ts["t"], ts["eps_zx"])
         cache["contacts"] = df
     return cache["contacts"]
