@@ -11,6 +11,18 @@ cases/yade/monitor.py.
   nu(t): a diagnostic, not used by the figures), the creep means of p_f(0), nu and
   eps_dot_zz, Eq. 23's p_f(0) from those means (eq23_ratio = measured / Eq. 23), and I_max
   (largest I_mid over the creep window).
+* :func:`contacts`: the contact series of a run (observables.contact_series from the raw
+  contacts, or the reduced record's table) with eps_zx at the contact sample times.
+* :func:`contact_averages`: the contact network over the windows of the failure module:
+  Z_creep, a_c_creep, theta_c_creep, theta_sigma_creep (means over the contact samples of the
+  creep window of a dense bed), a_c0 and theta_c0 (the first contact sample at or after the
+  end of the tilt transient: the state the creep starts from, not the tilt's response) and
+  theta_c_trig (the last contact sample at or before t_trig).
+* :func:`flow_state`: nu_flow, the packing fraction of the flow after failure: the mean
+  nu over the last ``FLOW_WINDOW_S`` of a record that fails and goes on at least
+  ``FLOW_AFTER_S`` beyond its trigger (or, for a bed that fails at once, beyond the end of
+  the transient), with nu_flow_drift, the change of the mean between the two halves of
+  that window (a flow at a steady packing fraction drifts by less than the noise).
 * :func:`summary`: one flat dict per run (the columns of the run tables and of analyse_run).
 """
 from __future__ import annotations
@@ -20,7 +32,11 @@ import numpy as np
 from . import failure, fits, model
 from . import observables as ob
 
-__all__ = ["analyse", "creep_averages", "summary", "creep_mask"]
+__all__ = ["analyse", "creep_averages", "contacts", "contact_averages", "flow_state", "summary", "creep_mask",
+           "FLOW_WINDOW_S", "FLOW_AFTER_S"]
+
+FLOW_WINDOW_S = 0.05   # s: the window of nu_flow, at the end of the record
+FLOW_AFTER_S = 0.1     # s: the least record after the trigger for nu_flow
 
 
 def analyse(run, rules: failure.Rules = failure.RULES):
@@ -83,6 +99,70 @@ def creep_averages(run) -> dict:
     return out
 
 
+def contacts(run):
+    """The contact series (observables.contact_series columns, plus eps_zx interpolated at
+    the contact sample times); None for a run without contacts. Cached on the run."""
+    cache = run.extra.setdefault("_analysis", {})
+    if "contacts" not in cache:
+        ts, _ = analyse(run)
+        rec = run.extra.get("record")
+        if rec is not None:   # a reduced record (postproc.records) keeps the series itself
+            df = None if rec["contact_series"] is None else rec["contact_series"].copy()
+        elif run.contacts is not None and len(run.contacts):
+            df = ob.contact_series(run.contacts, run.grains, run.meta)
+        else:
+            df = None
+        if df is not None:
+            df["eps_zx"] = np.interp(df["t"], ts["t"], ts["eps_zx"])
+        cache["contacts"] = df
+    return cache["contacts"]
+
+
+def contact_averages(run) -> dict:
+    """See the module docstring; NaN where the run has no contacts or no such window."""
+    nan = np.nan
+    out = {"Z_creep": nan, "a_c_creep": nan, "theta_c_creep": nan, "theta_sigma_creep": nan,
+           "a_c0": nan, "theta_c0": nan, "theta_c_trig": nan, "n_contact_creep": 0}
+    df = contacts(run)
+    if df is None or df.empty:
+        return out
+    _, info = analyse(run)
+    t = df["t"].to_numpy(float)
+    after = np.flatnonzero(t >= info["t_transient"] - 1e-12)
+    if len(after):
+        out |= {"a_c0": float(df["a_c"].iloc[after[0]]), "theta_c0": float(df["theta_c"].iloc[after[0]])}
+    if np.isfinite(info["t_trig"]):
+        before = np.flatnonzero(t <= info["t_trig"] + 1e-12)
+        if len(before):
+            out["theta_c_trig"] = float(df["theta_c"].iloc[before[-1]])
+    if info["regime"] == "dense":
+        w = (t >= info["t_transient"] - 1e-12) & (t <= info["t_creep_end"] + 1e-12)
+        if w.any():
+            out |= {"Z_creep": float(df["Z"][w].mean()), "a_c_creep": float(df["a_c"][w].mean()),
+                    "theta_c_creep": float(df["theta_c"][w].mean()),
+                    "theta_sigma_creep": float(df["theta_sigma"][w].mean()), "n_contact_creep": int(w.sum())}
+    return out
+
+
+def flow_state(run) -> dict:
+    """See the module docstring: nu_flow, nu_flow_drift (NaN unless the bed fails and the
+    record goes on long enough after its trigger)."""
+    ts, info = analyse(run)
+    out = {"nu_flow": np.nan, "nu_flow_drift": np.nan}
+    if not (np.isfinite(info["fails"]) and info["fails"]):
+        return out
+    start = info["t_trig"] if np.isfinite(info["t_trig"]) else info["t_transient"]
+    t = ts["t"].to_numpy(float)
+    if not np.isfinite(start) or t[-1] - start < FLOW_AFTER_S - 1e-12:
+        return out
+    nu = ts["nu"].to_numpy(float)
+    w = t >= t[-1] - FLOW_WINDOW_S - 1e-12
+    half = t[-1] - 0.5 * FLOW_WINDOW_S
+    out["nu_flow"] = float(nu[w].mean())
+    out["nu_flow_drift"] = float(nu[w & (t >= half)].mean() - nu[w & (t < half)].mean())
+    return out
+
+
 def summary(run) -> dict:
     """One flat dict: nu_0, theta_deg, nu_start (measured nu at the first sample), t_end,
     the failure module's info, the creep averages, and the state at the end of the record."""
@@ -92,6 +172,8 @@ def summary(run) -> dict:
            "t_end": float(last["t"]), "n_samples": len(ts)}
     out |= {k: v for k, v in info.items()}
     out |= creep_averages(run)
+    out |= contact_averages(run)
+    out |= flow_state(run)
     out |= {"vx_cm_end": float(last["vx_cm"]), "nu_end": float(last["nu"]), "eps_zx_end": float(last["eps_zx"])}
     if "p_f0" in ts:
         out |= {"p_f0_min": float(ts["p_f0"].min()), "p_f0_absmax": float(ts["p_f0"].abs().max())}

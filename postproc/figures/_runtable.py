@@ -53,7 +53,7 @@ def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None, theta_main: 
         c = C[name]
         return (nan if c["value"] is None else c["value"], nan if c["err"] is None else c["err"])
 
-    out = {k: pair(k) for k in ("a", "nu_star", "ab", "s", "theta_r_deg", "mu_star_r", "eps_zx_trig_mean")
+    out = {k: pair(k) for k in ("a", "nu_star", "ab", "s", "theta_r_deg", "mu_star_r", "eps_zx_trig_mean", "a_eq35")
            + (("nu_transition",) if theta_main is not None else ())}
     out["mu_star"] = {float(k[len("mu_star_th"):]): pair(k) for k, c in C.items()
                       if k.startswith("mu_star_th") and c["value"] is not None}

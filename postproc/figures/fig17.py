@@ -2,7 +2,7 @@
 t_trig/t_c = a (nu_0 - nu*) eps_zx^trig: solid = prediction with a, nu* from Eq. 13
 and the mean failure strain <eps_zx^trig> (no free parameter); dotted = the same
 line with the prefactor a fitted to these points (fits.fit_trigger_prefactor, nu*
-fixed). t_c from Eq. 30 with the creep-averaged <R> (run_summary.creep_averages); a run
+fixed; model_constants' a_eq35). t_c from Eq. 30 with the creep-averaged <R> (run_summary.creep_averages); a run
 without one (<R> <= 1, no fluid) is left out, never given a t_c fitted to its own creep."""
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .. import fits, model
+from .. import model
 from ._common import colours, long_table, save
 from ._runtable import failing, fmt_pm, model_fits, run_table
 
@@ -40,8 +40,7 @@ def make(runs, out_base: str) -> dict:
                                 rf"$\langle\varepsilon_{{zx}}^{{trig}}\rangle$ = {e:.3g}")
     rows.append(long_table("a", "Eq35", xl, yl, "nu_0", "t_trig_over_tc", a=a, nu_star=ns,
                            eps_zx_trig_mean=e))
-    f = fits.fit_trigger_prefactor(d["nu_0"], d["y"], np.full(len(d), e), nu_star=ns)
-    af = (f["a"], f.err("a") if f.dof > 0 else np.nan)
+    af = mf["a_eq35"]   # model_constants: the prefactor fitted with nu* fixed
     yf = model.t_trig_over_tc(xl, af[0], ns, e)
     ax.plot(xl, yf, "k:", label=rf"Eq. 35, $a$ fitted = {fmt_pm(af)}")
     rows.append(long_table("a", "Eq35_fit", xl, yf, "nu_0", "t_trig_over_tc", a=af[0], a_err=af[1],

@@ -7,24 +7,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .. import observables as ob
-from ._common import analyse, as_run, colours, label_run, long_table, record, save
+from .. import run_summary
+from ._common import as_run, colours, label_run, long_table, save
 
 
 def contact_series(run) -> pd.DataFrame:
-    cache = run.extra.setdefault("_analysis", {})
-    if "contacts" not in cache:
-        ts, _ = analyse(run)
-        rec = record(run)
-        if rec is not None:   # the record's contact series (postproc.records)
-            if rec["contact_series"] is None:
-                raise ValueError(f"{run.path}: the record has no contact series (a run without contacts)")
-            df = rec["contact_series"].copy()
-        else:
-            df = ob.contact_series(run.contacts, run.grains, run.meta)
-        df["eps_zx"] = np.interp(df["t"], ts["t"], ts["eps_zx"])
-        cache["contacts"] = df
-    return cache["contacts"]
+    """The run's contact series (run_summary.contacts); ValueError for a run without contacts."""
+    df = run_summary.contacts(run)
+    if df is None:
+        raise ValueError(f"{run.path}: no contact series (a run without contacts)")
+    return df
 
 
 def _two_panels(runs, out_base, cols, ylabels):

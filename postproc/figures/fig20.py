@@ -11,17 +11,16 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .. import fits
+from .. import fits, run_summary
 from ._common import analyse, as_run, colours, long_table, save
 from .fig18_19 import contact_series
 
 
 def initial_anisotropy(run) -> float:
-    """a_c at the first contact sample at or after the end of the tilt transient."""
-    _, info = analyse(run)
-    df = contact_series(run)
-    after = df[df["t"] >= info["t_transient"] - 1e-12]
-    return float(after["a_c"].iloc[0]) if len(after) else np.nan
+    """a_c at the first contact sample at or after the end of the tilt transient
+    (run_summary.contact_averages' a_c0)."""
+    contact_series(run)   # ValueError for a run without contacts
+    return run_summary.contact_averages(run)["a_c0"]
 
 
 def make(runs, out_base: str) -> dict:

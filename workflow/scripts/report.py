@@ -7,7 +7,7 @@ from immersed import wfutil
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
-from postproc import paper
+from postproc import findings, paper
 from postproc.paper import PAPER
 
 smk = snakemake  # noqa: F821
@@ -24,6 +24,7 @@ CONSTANTS = [  # key, symbol, meaning
     ("theta_r_deg", "theta_r (deg)", "angle of repose: the material's stop angle (dry tilting tests), else Eq. 41 fit"),
     ("theta_r_fit_deg", "theta_r fit (deg)", "angle of repose fitted from the runs (Eq. 41, mu*(theta_r) = tan theta_r)"),
     ("eps_zx_trig_mean", "<eps_zx^trig>", "mean strain at the trigger of the dense beds that fail"),
+    ("a_eq35", "a (Eq. 35)", "prefactor of Eq. 35 fitted with nu* of Eq. 13 (Fig. 17's dotted line)"),
     ("nu_transition", "nu_c", "loose/dense transition packing fraction (creep regimes at theta_main)"),
 ]
 
@@ -138,6 +139,16 @@ for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
     L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {fmt(r.get('run_eta'), 3)} "
              f"| {fmt(r['t_c'], 3)} | {fmt(pred, 3)} | {fmt(r['t_trig'], 3)} | {fmt(r['p_f0_creep'], 3)} "
              f"| {fmt(r['p_f0_eq23'], 3)} | {fmt(r['eq23_ratio'], 3)} |")
+L += [""]
+
+# the paper's findings next to ours (postproc.findings), reference backend
+ref_runs = [r for r in runs if r["backend"] == wfutil.ref_backend(cfg)]
+L += ["## The paper's findings and ours", "",
+      f"Backend `{wfutil.ref_backend(cfg)}`, {len(ref_runs)} runs. Ours: fitted constants with their standard "
+      "errors, or the mean over the runs with the spread (standard deviation) between them; the paper's value "
+      "where the project's sources state it (postproc/paper.py FINDINGS: fill a value in to compare). verdict: "
+      "agrees within 2 uncertainties, or by how many it differs (postproc/findings.py).", ""]
+L += findings.markdown(findings.table(ref_runs, ref))
 L += [""]
 
 n_ok = sum(f["status"] == "ok" for f in figs)

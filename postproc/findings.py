@@ -1,0 +1,164 @@
+"""The paper's quantitative findings next to ours: one row per finding, for the report.
+
+Our side is computed from the per-run summaries (postproc.run_summary.summary, the
+workflow's analysis JSON files) and the fitted constants (postproc.model_constants). The
+paper's side comes from :data:`postproc.paper.FINDINGS`: a value where the project's sources
+state it, else None (the row then says so; fill the value in from the paper to get the
+comparison). Nothing here is typed from our own results.
+
+Each row: key, finding, ours (text), ours_value, ours_err, n, paper (text), paper_value,
+verdict, comment. ``verdict`` compares a numeric paper value with ours: "agrees" when
+|ours - paper| <= 2 err (err: the fit's standard error, or the spread of the runs),
+"differs (k sigma)" otherwise, "no uncertainty" when ours has none (one run, or a fit
+without degrees of freedom), "no paper value" / "no value of ours" when a side is missing.
+
+Which runs count (the paper's definitions, docs/physics.md sections 6-7):
+
+* trigger quantities (eps_zx^trig, nu_trig, theta_c at the trigger): dense runs that fail
+  with a trigger, every angle; spread = standard deviation over those runs;
+* creep quantities (<R>, Z, a_c, theta_c, I_max): dense runs, over their creep window
+  (after the tilt transient, up to the trigger);
+* nu in the flow after failure: runs that fail and go on FLOW_AFTER_S beyond their trigger
+  (run_summary.flow_state).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import paper as paper_mod
+
+__all__ = ["table", "markdown", "verdict"]
+
+
+def _f(x):
+    try:
+        x = float(x)
+    except (TypeError, ValueError):
+        return np.nan
+    return x
+
+
+def _fmt(x, nd=3):
+    return "–" if not np.isfinite(_f(x)) else f"{_f(x):.{nd}g}"
+
+
+def verdict(value, err, paper_value) -> str:
+    """See the module docstring."""
+    v, e, p = _f(value), _f(err), _f(paper_value)
+    if not np.isfinite(v):
+        return "no value of ours"
+    if not np.isfinite(p):
+        return "no paper value"
+    if not np.isfinite(e) or e <= 0:
+        return "no uncertainty"
+    k = abs(v - p) / e
+    return "agrees" if k <= 2.0 else f"differs ({k:.1f} sigma)"
+
+
+def _spread(runs, key, where):
+    x = np.array([_f(r.get(key)) for r in runs if where(r)], float)
+    x = x[np.isfinite(x)]
+    if not len(x):
+        return np.nan, np.nan, 0
+    return float(x.mean()), (float(x.std(ddof=1)) if len(x) > 1 else np.nan), len(x)
+
+
+def _is_dense(r):
+    return r.get("regime") == "dense"
+
+
+def _fails_with_trigger(r):
+    return _is_dense(r) and _f(r.get("fails")) == 1.0 and np.isfinite(_f(r.get("t_trig")))
+
+
+def _const(consts, key):
+    c = consts.get(key) or {}
+    return _f(c.get("value")), _f(c.get("err")), int(c.get("n") or 0), c.get("note", "")
+
+
+def _pm(v, e, n, nd=3, what=""):
+    if not np.isfinite(v):
+        return "–"
+    s = _fmt(v, nd)
+    if np.isfinite(e):
+        s += f" ± {_fmt(e, 2)}"
+    return s + f" (n = {n}{', ' + what if what else ''})"
+
+
+def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dict]:
+    """Rows as in the module docstring. runs: per-run summaries of one backend; consts: that
+    backend's constants (model_constants); paper: FINDINGS-like dict (default the project's)."""
+    paper = paper_mod.FINDINGS if paper is None else paper
+    rows = []
+
+    def add(key, ours, v=np.nan, e=np.nan, n=0, comment=""):
+        p = paper.get(key, {})
+        pv = p.get("value")
+        ptxt = p.get("text") or (_fmt(pv, 4) if pv is not None else
+                                 "not in the project's sources")
+        if p.get("source"):
+            ptxt += f" ({p['source']})"
+        rows.append({"key": key, "finding": p.get("finding", key), "ours": ours, "ours_value": _f(v),
+                     "ours_err": _f(e), "n": n, "paper": ptxt, "paper_value": _f(pv),
+                     "verdict": verdict(v, e, pv), "comment": " ".join(x for x in (comment, p.get("comment", ""))
+                                                                        if x)})
+
+    for key in ("nu_transition", "a", "nu_star", "s", "theta_r_deg", "a_eq35"):
+        v, e, n, note = _const(consts, key)
+        add(key, _pm(v, e, n, 4) if np.isfinite(v) else f"– ({note})" if note else "–", v, e, n)
+    a, _, _, _ = _const(consts, "a")
+    a35, a35e, _, _ = _const(consts, "a_eq35")
+    if np.isfinite(a) and np.isfinite(a35):
+        rows[-1]["comment"] = (f"Eq. 35 holds with Eq. 13's a when a_eq35 = a = {_fmt(a)}: ratio {_fmt(a35 / a)}. "
+                               + rows[-1]["comment"]).strip()
+
+    for key, col, where, what in (("eps_zx_trig", "eps_zx_trig", _fails_with_trigger, "spread over runs"),
+                                  ("nu_trig", "nu_trig", _fails_with_trigger, "spread over runs"),
+                                  ("Z_creep", "Z_creep", _is_dense, "spread over runs"),
+                                  ("a_c0", "a_c0", _is_dense, "spread over runs"),
+                                  ("a_c_creep", "a_c_creep", _is_dense, "spread over runs"),
+                                  ("theta_c0", "theta_c0", _is_dense, "spread over runs"),
+                                  ("theta_c_trig", "theta_c_trig", _fails_with_trigger, "spread over runs"),
+                                  ("nu_flow", "nu_flow", lambda r: True, "spread over runs")):
+        v, e, n = _spread(runs, col, where)
+        add(key, _pm(v, e, n, 4, what if n > 1 else ""), v, e, n)
+
+    # <R>(theta): one number per angle
+    th = sorted({_f(r.get("theta_deg")) for r in runs if _is_dense(r)})
+    parts = []
+    for t in th:
+        v, e, n = _spread(runs, "R_mean", lambda r, t=t: _is_dense(r) and _f(r.get("theta_deg")) == t)
+        if np.isfinite(v):
+            parts.append(f"{t:g} deg: {_pm(v, e, n)}")
+    add("R_theta", "; ".join(parts) if parts else "–", n=len(parts))
+
+    # I_max: the largest over the dense runs' creep windows
+    im = [(_f(r.get("I_max")), r) for r in runs if _is_dense(r) and np.isfinite(_f(r.get("I_max")))]
+    if im:
+        v, r = max(im, key=lambda x: x[0])
+        add("I_max", f"{_fmt(v)} (nu_0 = {_fmt(r['nu_0'], 3)}, theta = {_fmt(r['theta_deg'])} deg; "
+                     f"largest of {len(im)} runs)", v, np.nan, len(im))
+    else:
+        add("I_max", "–")
+
+    # the absolute time scale: the paper's reported failure time against its own Eq. 30/35
+    P = paper_mod.PAPER
+    ts = paper_mod.time_scales(a * (P["nu_0"] - _const(consts, "nu_star")[0]) if np.isfinite(a) else np.nan,
+                               _const(consts, "eps_zx_trig_mean")[0])
+    tc = ", ".join(f"{_fmt(x['t_c'])} s (R = {x['R']:g})" for x in ts)
+    trig = ", ".join(_fmt(x["t_trig_eq35"]) for x in ts)
+    dense_main = [r for r in runs if _fails_with_trigger(r) and abs(_f(r.get("theta_deg")) - P["theta_deg"]) < 1e-6]
+    ours = "; ".join(f"t_trig {_fmt(r['t_trig'])} s at nu_0 {_fmt(r['nu_0'], 3)}, eta {_fmt(r.get('run_eta'))} Pa s, "
+                     f"t_trig/t_c {_fmt(_f(r['t_trig']) / _f(r.get('t_c')))}" for r in dense_main) or "–"
+    add("t_fail_abs", ours, comment=f"With the paper's parameters its Eq. 30 gives t_c = {tc} at nu_0 = "
+        f"{P['nu_0']:g}, {P['theta_deg']:g} deg, and Eq. 35 (this report's a, nu*, <eps_zx^trig>) a trigger after "
+        f"{trig} s: the paper's reported time is not consistent with its own model. Compare t/t_c, not seconds.")
+    return rows
+
+
+def markdown(rows: list[dict]) -> list[str]:
+    """The table as markdown lines."""
+    L = ["| finding | ours (± err, n) | paper | verdict | comment |", "| --- | --- | --- | --- | --- |"]
+    for r in rows:
+        L.append(f"| {r['finding']} | {r['ours']} | {r['paper']} | {r['verdict']} | {r['comment']} |")
+    return L
