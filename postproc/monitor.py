@@ -7,7 +7,8 @@ A finished run (RUN_DIR/run.json with status done, any backend) is read from its
 A running or interrupted avalanche.py run is read from its checkpoint: checkpoint/run.json (the
 inputs, written when the run starts) and the sample parts of checkpoint/parts/, which are
 written at every checkpoint (every checkpoint_every simulated seconds), so the table ends at the
-last checkpoint, not at the current time.
+last checkpoint, not at the current time. A finished run resumed towards a later t_end is read
+from its checkpoint as soon as that is ahead of the outputs.
 
 Prints one line every --every simulated seconds (and the last sample): t [s], v_x^cm [m/s],
 the centre-of-mass displacement x_cm [um], the packing fraction nu, the shear strain eps_zx,
@@ -45,9 +46,14 @@ def read_progress(run_dir):
     if not run.is_dir():
         raise MonitorError(f"RUN_DIR {run}: not a folder")
     done = run / "run.json"
-    if done.exists() and json.loads(done.read_text()).get("status") == "done":
-        r = schema.load_run(str(run))
-        return r.meta, r.grains, r.fluid, "outputs"
+    if done.exists():
+        fin = json.loads(done.read_text())
+        state = run / "checkpoint" / "state.json"
+        # a finished run resumed towards a later t_end: its checkpoint is ahead of the outputs
+        resumed = state.exists() and float(json.loads(state.read_text()).get("t", 0.0)) > float(fin.get("t_end", 0.0)) + 1e-9
+        if fin.get("status") == "done" and not resumed:
+            r = schema.load_run(str(run))
+            return r.meta, r.grains, r.fluid, "outputs"
     inputs = run / "checkpoint" / "run.json"
     if not inputs.exists():
         raise MonitorError(f"RUN_DIR {run}: neither run.json (status done) nor checkpoint/run.json "

@@ -76,6 +76,26 @@ def test_checkpoint_layout_gives_the_same_series(runs):
     assert _same(trig, trig_d)
 
 
+def test_a_finished_run_resumed_further_is_read_from_its_checkpoint(runs, tmp_path):
+    """A run that finished at 0.3 s (outputs, status done) and was resumed towards a later
+    t_end: once its checkpoint is ahead of the outputs the monitor reads the checkpoint, not
+    the stale outputs; while it is not ahead, the outputs."""
+    import shutil
+    done, running, _ = runs
+    r = tmp_path / "resumed"
+    shutil.copytree(running, r)
+    m = json.loads((done / "run.json").read_text())
+    (r / "run.json").write_text(json.dumps({**m, "status": "done", "t_end": 0.3}))
+    for src in ("grains.parquet", "fluid_profiles.parquet"):
+        df = pd.read_parquet(done / src)
+        df[df["t"] <= 0.3 + 1e-9].to_parquet(r / src, index=False)
+    (r / "checkpoint" / "state.json").write_text(json.dumps({"t": 0.3, "parts": 3}))
+    assert monitor.read_progress(r)[3] == "outputs"
+    (r / "checkpoint" / "state.json").write_text(json.dumps({"t": 0.55, "parts": 3}))
+    _, g, _, src = monitor.read_progress(r)
+    assert src == "checkpoint" and g["t"].max() == pytest.approx(0.6)
+
+
 def test_cli_prints_the_trigger_and_writes_csv(runs, tmp_path):
     done, running, meta = runs
     csv = tmp_path / "ts.csv"
