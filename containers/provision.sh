@@ -4,7 +4,8 @@
 #   - containers/Containerfile      (docker/podman build)
 #   - containers/apptainer.def      (apptainer build, Bootstrap: debootstrap)
 #   - containers/build-root         (debootstrap + bubblewrap, no container engine)
-# Inputs, next to this script: packages.txt, requirements.txt, sources.sha256.
+# Inputs, next to this script: packages.txt, requirements.txt, requirements-nodeps.txt,
+# sources.sha256.
 # Result: Debian packages of packages.txt; YADE and LIGGGHTS sources of the installed
 # versions in /opt/src (checksum-verified against sources.sha256); venv in /opt/venv;
 # /etc/immersed-runtime with what was installed.
@@ -57,6 +58,8 @@ npv=$(python3 -c 'import numpy; print(numpy.__version__)')
 echo "numpy==$npv" > /opt/venv/constraints.txt
 /opt/venv/bin/pip install -q --no-cache-dir -r "$here/requirements.txt" -c /opt/venv/constraints.txt \
   || die "pip install of containers/requirements.txt failed"
+/opt/venv/bin/pip install -q --no-cache-dir --no-deps -r "$here/requirements-nodeps.txt" \
+  || die "pip install of containers/requirements-nodeps.txt failed"
 
 # The folder YADE loads project plugins from (containers/run binds build/yade here).
 mkdir -p /usr/lib/x86_64-linux-gnu/yade-double/immersed

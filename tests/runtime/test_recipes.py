@@ -5,7 +5,7 @@ import re
 from pathlib import Path
 
 C = Path(__file__).resolve().parents[2] / "containers"
-RECIPE_FILES = ["packages.txt", "requirements.txt", "sources.sha256", "provision.sh"]
+RECIPE_FILES = ["packages.txt", "requirements.txt", "requirements-nodeps.txt", "sources.sha256", "provision.sh"]
 
 
 def containerfile_instructions():
@@ -87,7 +87,9 @@ def test_packages_named_only_in_package_list():
     pkgs = [p for p in pkgs if p]
     for needed in ["yade", "liggghts", "libliggghts-dev", "openfoam", "python3-venv", "cmake", "g++"]:
         assert needed in pkgs
-    reqs = [l.split("#")[0].strip() for l in (C / "requirements.txt").read_text().splitlines()]
+    assert '"$here/requirements-nodeps.txt"' in prov
+    reqs = [l.split("#")[0].strip() for f in ("requirements.txt", "requirements-nodeps.txt")
+            for l in (C / f).read_text().splitlines()]
     reqs = [r for r in reqs if r]
     assert all(re.fullmatch(r"[A-Za-z0-9_.\-]+==[0-9][A-Za-z0-9.]*", r) for r in reqs), "unpinned requirement"
     names = {r.split("==")[0].lower() for r in reqs}

@@ -41,10 +41,11 @@ def test_smoke_and_quick_dry_runs(tree):
         assert job_counts(p.stdout)["run"] == n, name
 
 
-def test_slurm_profile_dry_run(tree):
-    p = snakemake(tree, "-n", "--profile", "workflow/profiles/slurm", "--configfile",
+@pytest.mark.parametrize("profile", ["slurm", "slurm-native"])
+def test_slurm_profile_dry_run(tree, profile):
+    p = snakemake(tree, "-n", "--profile", f"workflow/profiles/{profile}", "--configfile",
                   "workflow/config/smoke.yaml")
-    assert "Using profile workflow/profiles/slurm" in p.stdout + p.stderr
+    assert f"Using profile workflow/profiles/{profile}" in p.stdout + p.stderr
     c = job_counts(p.stdout)
     assert c["run"] == 6 and c["report"] == 1
 
@@ -55,6 +56,13 @@ def test_slurm_profile_settings():
     assert prof["executor"] == "slurm"
     assert prof["software-deployment-method"] == "apptainer"
     assert prof["rerun-incomplete"] is True
+    with open(os.path.join(ROOT, "workflow", "profiles", "slurm-native", "config.yaml")) as fh:
+        native = yaml.safe_load(fh)
+    assert "software-deployment-method" not in native and native["executor"] == "slurm"
+    # the same settings otherwise (jobs, retries, resumable runs), plus the analysis group
+    for k in ("jobs", "retries", "rerun-incomplete", "keep-going", "default-resources"):
+        assert native[k] == prof[k], k
+    assert "report=analysis" in native["groups"]
 
 
 def bad(cfg_base, **changes):
