@@ -18,8 +18,10 @@ Which runs count (the paper's definitions, docs/physics.md sections 6-7):
   with a trigger, every angle; spread = standard deviation over those runs;
 * creep quantities (<R>, Z, a_c, theta_c, I_max): dense runs, over their creep window
   (after the tilt transient, up to the trigger);
-* nu in the flow after failure: runs that fail and go on FLOW_AFTER_S beyond their trigger
-  (run_summary.flow_state).
+* nu in the flow after failure: runs that fail, go on FLOW_AFTER_S beyond their trigger
+  (run_summary.flow_state) and flow at a steady packing fraction (|nu_flow_drift| <=
+  STEADY_DRIFT between the two halves of the window: a bed still contracting or dilating is
+  not in the steady flow the paper's nu* describes).
 """
 from __future__ import annotations
 
@@ -27,7 +29,9 @@ import numpy as np
 
 from . import paper as paper_mod
 
-__all__ = ["table", "markdown", "verdict"]
+__all__ = ["table", "markdown", "verdict", "STEADY_DRIFT"]
+
+STEADY_DRIFT = 1e-3
 
 
 def _f(x):
@@ -71,6 +75,10 @@ def _fails_with_trigger(r):
     return _is_dense(r) and _f(r.get("fails")) == 1.0 and np.isfinite(_f(r.get("t_trig")))
 
 
+def _steady_flow(r):
+    return abs(_f(r.get("nu_flow_drift"))) <= STEADY_DRIFT
+
+
 def _const(consts, key):
     c = consts.get(key) or {}
     return _f(c.get("value")), _f(c.get("err")), int(c.get("n") or 0), c.get("note", "")
@@ -98,9 +106,12 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
                                  "not in the project's sources")
         if p.get("source"):
             ptxt += f" ({p['source']})"
+        ver = verdict(v, e, pv)
+        if ver == "no value of ours" and ours not in ("–", "") and not ours.startswith("– ("):
+            ver = "no paper value" if pv is None else "see the text"     # ours is a text (one number per angle)
         rows.append({"key": key, "finding": p.get("finding", key), "ours": ours, "ours_value": _f(v),
                      "ours_err": _f(e), "n": n, "paper": ptxt, "paper_value": _f(pv),
-                     "verdict": verdict(v, e, pv), "comment": " ".join(x for x in (comment, p.get("comment", ""))
+                     "verdict": ver, "comment": " ".join(x for x in (comment, p.get("comment", ""))
                                                                         if x)})
 
     for key in ("nu_transition", "a", "nu_star", "s", "theta_r_deg", "a_eq35"):
@@ -119,7 +130,7 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
                                   ("a_c_creep", "a_c_creep", _is_dense, "spread over runs"),
                                   ("theta_c0", "theta_c0", _is_dense, "spread over runs"),
                                   ("theta_c_trig", "theta_c_trig", _fails_with_trigger, "spread over runs"),
-                                  ("nu_flow", "nu_flow", lambda r: True, "spread over runs")):
+                                  ("nu_flow", "nu_flow", _steady_flow, "spread over runs")):
         v, e, n = _spread(runs, col, where)
         add(key, _pm(v, e, n, 4, what if n > 1 else ""), v, e, n)
 

@@ -93,7 +93,9 @@ def test_findings_table_means_over_failing_dense_runs_only_and_compares_with_the
             run(0.62, eps_zx_trig=0.4, nu_trig=0.60, R_mean=1.2, Z_creep=4.8, t_c=20.0),
             # arrested and loose runs: their strains must not enter the trigger means
             run(0.63, fails=0.0, t_trig=np.nan, eps_zx_trig=5.0, nu_trig=0.1, R_mean=1.3, Z_creep=5.0),
-            run(0.56, regime="loose", t_trig=np.nan, eps_zx_trig=9.0, nu_trig=0.9, nu_flow=0.57),
+            run(0.56, regime="loose", t_trig=np.nan, eps_zx_trig=9.0, nu_trig=0.9, nu_flow=0.57, nu_flow_drift=1e-4),
+            # a flow still contracting: not the steady nu*
+            run(0.57, regime="loose", t_trig=np.nan, nu_flow=0.50, nu_flow_drift=5e-3),
             run(0.62, theta=28.0, eps_zx_trig=0.3, nu_trig=0.61, R_mean=1.4, Z_creep=4.7, t_c=30.0)]
     consts = {"nu_transition": {"value": 0.58, "err": 0.01, "n": 4}, "a": {"value": 2.0, "err": None, "n": 2},
               "nu_star": {"value": 0.58}, "eps_zx_trig_mean": {"value": 0.3}}
@@ -111,7 +113,7 @@ def test_findings_table_means_over_failing_dense_runs_only_and_compares_with_the
     assert rows["Z_creep"]["n"] == 4 and rows["Z_creep"]["ours_value"] == pytest.approx(4.775)  # dense runs
     assert rows["nu_flow"]["ours_value"] == pytest.approx(0.57)
     assert "26 deg: 1.2 ± 0.1 (n = 3)" in rows["R_theta"]["ours"] and "28 deg: 1.4 (n = 1)" in rows["R_theta"]["ours"]
-    assert rows["a"]["verdict"] == "no paper value"
+    assert rows["a"]["verdict"] == "no paper value" and rows["R_theta"]["verdict"] == "no paper value"
     assert rows["s"]["verdict"] == "no value of ours"
     assert "inconsistent" in rows["t_fail_abs"]["comment"] or "not consistent" in rows["t_fail_abs"]["comment"]
     lines = findings.markdown(list(rows.values()))

@@ -57,6 +57,8 @@ def test_every_figure_and_the_report_exist(built):
     assert "## Time scales" in rep and "| 1.1 |" in rep          # the paper's Eq. 30 at R = 1.1, 1.2
     # start angles per bed and the stop angle, reported separately; Eqs. 41/42 use the stop angle
     assert "## Angle of repose" in rep and "| 20 ± 0.5 |" in rep
+    rep = open(os.path.join(tree, "results", prof, "report.md")).read()
+    assert "## The paper's findings and ours" in rep and "| absolute failure time" in rep
     for log in ("report.log", "analysis/yade/constants.log", "figures/fig13.log"):
         assert os.path.exists(os.path.join(tree, "logs", prof, log))
 
@@ -70,6 +72,8 @@ def test_fitted_constants_recover_the_synthetic_truth(built):
     # regime's noise threshold, so nu_c lies between 0.57 and 0.61
     assert 0.57 < c["nu_transition"]["value"] < 0.61
     assert c["eps_zx_trig_mean"]["value"] > 0
+    # Eq. 35's prefactor needs t_trig and t_c from the analysis JSONs (model_fit passes them)
+    assert c["a_eq35"]["value"] is not None and c["a_eq35"]["value"] > 0, c["a_eq35"]
     assert c["s"]["value"] is not None and c["theta_r_deg"]["value"] is not None
     # dense runs creep so that <R> follows Eq. 42 with s = 0.5, theta_r = 20 deg
     # (synthetic.EQ42_TRUTH); mu*(24), mu*(28) from 2-point Eq. 28 lines: no error bar

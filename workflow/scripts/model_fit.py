@@ -2,7 +2,7 @@
 from the per-run analysis JSONs (+ the dry tilting tests when enabled). The fits and their
 sequence are postproc.model_constants.fit_constants (shared with the figures): a, nu* (Eq. 13),
 mu*(theta) and ab (Eq. 28), s, mu*_r, theta_r (Eq. 41), theta_r_fit, eps_zx_trig_mean,
-nu_transition; each {value, err, n, method, note}, null with a note where the grid cannot
+a_eq35, nu_transition; each {value, err, n, method, note}, null with a note where the grid cannot
 support it (e.g. one angle only -> no s, theta_r).
 """
 import json
@@ -26,8 +26,10 @@ def num(x):
 
 tab = pd.DataFrame([{"nu_0": r["nu_0"], "theta_deg": r["theta_deg"], "regime": r["regime"],
                      "fails": num(r["fails"]), "tan_psi_plus": num(r["tan_psi_plus"]), "R_mean": num(r["R_mean"]),
-                     "eps_zx_trig": num(r["eps_zx_trig"])} for r in runs],
-                   columns=["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "R_mean", "eps_zx_trig"])
+                     "eps_zx_trig": num(r["eps_zx_trig"]), "t_trig": num(r["t_trig"]), "t_c": num(r["t_c"])}
+                    for r in runs],
+                   columns=["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "R_mean", "eps_zx_trig", "t_trig",
+                            "t_c"])
 rep, how = wfutil.repose_angles([json.load(open(p)) for p in smk.input.repose])
 C = fit_constants(tab, rep, theta_main=float(smk.params.theta_main), theta_r_method=how)
 
