@@ -107,7 +107,9 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
         if p.get("source"):
             ptxt += f" ({p['source']})"
         ver = verdict(v, e, pv)
-        if ver == "no value of ours" and ours not in ("–", "") and not ours.startswith("– ("):
+        if pv is None and p.get("text"):
+            ver = "see the comment"        # the paper's value is a text (an approximate time)
+        elif ver == "no value of ours" and ours not in ("–", "") and not ours.startswith("– ("):
             ver = "no paper value" if pv is None else "see the text"     # ours is a text (one number per angle)
         rows.append({"key": key, "finding": p.get("finding", key), "ours": ours, "ours_value": _f(v),
                      "ours_err": _f(e), "n": n, "paper": ptxt, "paper_value": _f(pv),

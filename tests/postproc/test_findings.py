@@ -101,7 +101,8 @@ def test_findings_table_means_over_failing_dense_runs_only_and_compares_with_the
               "nu_star": {"value": 0.58}, "eps_zx_trig_mean": {"value": 0.3}}
     paper = {"eps_zx_trig": {"finding": "eps", "value": 0.49},     # ours 0.3 +- 0.1: 1.9 sigma: agrees
              "nu_trig": {"finding": "nu_trig", "value": 0.65},     # ours 0.60 +- 0.01: 5 sigma
-             "nu_transition": {"finding": "nu_c", "value": 0.585, "source": "Fig. X"}}
+             "nu_transition": {"finding": "nu_c", "value": 0.585, "source": "Fig. X"},
+             "t_fail_abs": {"finding": "t", "value": None, "text": "~0.28 s", "source": "text"}}
     rows = {r["key"]: r for r in findings.table(runs, consts, paper)}
     e = rows["eps_zx_trig"]
     assert e["ours_value"] == pytest.approx(0.3) and e["ours_err"] == pytest.approx(0.1) and e["n"] == 3
@@ -115,6 +116,7 @@ def test_findings_table_means_over_failing_dense_runs_only_and_compares_with_the
     assert "26 deg: 1.2 ± 0.1 (n = 3)" in rows["R_theta"]["ours"] and "28 deg: 1.4 (n = 1)" in rows["R_theta"]["ours"]
     assert rows["a"]["verdict"] == "no paper value" and rows["R_theta"]["verdict"] == "no paper value"
     assert rows["s"]["verdict"] == "no value of ours"
+    assert rows["t_fail_abs"]["verdict"] == "see the comment"
     assert "inconsistent" in rows["t_fail_abs"]["comment"] or "not consistent" in rows["t_fail_abs"]["comment"]
     lines = findings.markdown(list(rows.values()))
     assert len(lines) == 2 + len(rows) and all(ln.count("|") == 6 for ln in lines)
