@@ -76,6 +76,10 @@ paper-figures-inside: build-inside
 	  --beds records/paper/beds_seed1 --repose records/paper/repose --base workflow/config/paper.yaml \
 	  --config results/paper-records.yaml
 	snakemake -c $(JOBS) --configfile results/paper-records.yaml
+	# viscosity scaling: each record of records/paper/scaling/ against the campaign's run of its bed
+	for r in records/paper/scaling/*/; do [ -d "$$r" ] || continue; b=$$(basename "$$r"); \
+	  python -m postproc.scaling "records/paper/grid/$$(echo "$$b" | sed 's/_eta[0-9.]*_/_eta0.0025_/')" "$$r" \
+	    --out "results/paper/scaling/$$b" || exit 1; done
 
 clean:
 	rm -rf build build.configure.log
