@@ -33,7 +33,7 @@ from . import failure, fits, model
 from . import observables as ob
 
 __all__ = ["analyse", "creep_averages", "contacts", "contact_averages", "flow_state", "summary", "creep_mask",
-           "FLOW_WINDOW_S", "FLOW_AFTER_S"]
+           "R_series", "FLOW_WINDOW_S", "FLOW_AFTER_S"]
 
 FLOW_WINDOW_S = 0.05   # s: the window of nu_flow, at the end of the record
 FLOW_AFTER_S = 0.1     # s: the least record after the trigger for nu_flow
@@ -53,6 +53,13 @@ def analyse(run, rules: failure.Rules = failure.RULES):
             ts["I_mid"] = ob.inertial_number(np.abs(ts["eps_dot_zx"]), sig, mass, float(m["d_mean"]))
         cache["ts"], cache["info"] = ts, failure.analyse_failure(ts, m, rules)
     return cache["ts"], cache["info"]
+
+
+def R_series(ts, meta) -> np.ndarray:
+    """R(t) = 1 - p_f(0)/sigma_zz(0) (Eq. 26, sigma_zz(0) of Eq. 16 at the measured nu(t))."""
+    sig0 = model.sigma_zz_hydrostatic(0.0, ts["nu"], meta["H_s"], meta["theta_deg"], meta["rho_s"],
+                                      meta["rho_f"], meta["g"])
+    return np.asarray(model.R_from_pressure(ts["p_f0"], sig0), float)
 
 
 def creep_mask(ts, info) -> np.ndarray:
@@ -81,9 +88,7 @@ def creep_averages(run) -> dict:
         if "I_mid" in ts:
             out["I_max"] = float(ts["I_mid"][w].max())
         if "p_f0" in ts:
-            sig0 = model.sigma_zz_hydrostatic(0.0, ts["nu"], m["H_s"], m["theta_deg"], m["rho_s"],
-                                              m["rho_f"], m["g"])
-            R = float(np.mean(model.R_from_pressure(ts["p_f0"], sig0)[w]))
+            R = float(np.mean(R_series(ts, m)[np.asarray(w)]))
             pf = float(ts["p_f0"][w].mean())
             p23 = float(model.pf_profile(0.0, nu_c, m["H_s"], ezz, m["d_mean"], m["eta"]))
             out |= {"R_mean": R, "p_f0_creep": pf, "p_f0_eq23": p23,

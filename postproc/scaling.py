@@ -46,7 +46,7 @@ import sys
 import numpy as np
 import pandas as pd
 
-from . import model, run_summary
+from . import run_summary
 
 __all__ = ["curves", "flow_numbers", "compare", "block_error", "main", "N_GRID", "N_BLOCKS"]
 
@@ -71,9 +71,7 @@ def curves(run) -> dict:
     out = {"x": (t - info["t_transient"]) / tc, "t_c": tc, "eta": float(run.meta["eta"]),
            "R_mean": float(cr["R_mean"]),
            "t_trig_over_tc": float((info["t_trig"] - info["t_transient"]) / tc) if np.isfinite(info["t_trig"]) else np.nan}
-    m = run.meta
-    sig0 = model.sigma_zz_hydrostatic(0.0, ts["nu"], m["H_s"], m["theta_deg"], m["rho_s"], m["rho_f"], m["g"])
-    R = np.asarray(model.R_from_pressure(ts["p_f0"], sig0))[np.asarray(w)]
+    R = run_summary.R_series(ts, run.meta)[np.asarray(w)]
     out |= {"R_err": block_error(R), "eps_zx_trig": float(info["eps_zx_trig"]),
             "tan_psi_plus": float(info["tan_psi_plus"])}
     nu = ts["nu"][w].to_numpy(float)
