@@ -26,7 +26,7 @@ import subprocess
 import sys
 
 from immersed.runident import CHECKPOINT_MISMATCH   # the driver's exit status: the checkpoint belongs to another run
-from immersed.runident import RAW_FILES as RUN_FILES
+from immersed.runident import RAW_FILES
 
 
 def find_checkpoint(folder: str) -> str | None:
@@ -74,7 +74,7 @@ def backend_argv(backend: str, bed: str, profile: str, theta: str, out: str, res
 
 def check_outputs(out: str) -> str | None:
     """None when the run is complete, else the reason."""
-    missing = [f for f in RUN_FILES if not os.path.isfile(os.path.join(out, f))]
+    missing = [f for f in RAW_FILES if not os.path.isfile(os.path.join(out, f))]
     if missing:
         return f"missing outputs in {out}: {', '.join(missing)}"
     try:

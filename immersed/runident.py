@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from immersed.bedio import write_json
 from immersed.rawschema import RAW_FILES   # re-exported: the run contract
 
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
@@ -56,9 +57,7 @@ def identity(bed, meta, P: dict, backend: str, profile: str, theta: float) -> di
 def write_identity(ckpt: Path, ident: dict) -> None:
     """DIR/checkpoint/identity.json, atomically."""
     ckpt.mkdir(parents=True, exist_ok=True)
-    tmp = ckpt / (IDENTITY_FILE + ".tmp")
-    tmp.write_text(json.dumps(ident, indent=1, sort_keys=True))
-    os.replace(tmp, ckpt / IDENTITY_FILE)
+    write_json(ckpt / IDENTITY_FILE, ident)
 
 
 def differences(ckpt: Path, ident: dict) -> list[str]:

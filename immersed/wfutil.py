@@ -12,14 +12,12 @@ import os
 __all__ = [
     "KNOWN_BACKENDS", "ConfigError", "validate_config",
     "check_config", "nu_tag", "theta_tag", "grid", "thetas", "ref_backend",
-    "FIGURES", "figure_list", "figure_runs", "run_dir", "bed_file", "RUN_FILES",
+    "FIGURES", "figure_list", "figure_runs", "run_dir", "bed_file", "RAW_FILES",
 ]
 
-from immersed.runident import RAW_FILES
+from immersed.runident import RAW_FILES   # files a run writes (the run contract); run.json last
 
 KNOWN_BACKENDS = ("yade", "liggghts", "openfoam")   # each has cases/<backend>/avalanche.py
-# Files a run writes (the run contract: immersed.runident); run.json is written last (status done).
-RUN_FILES = RAW_FILES
 
 
 def repose_angles(reps: list[dict]) -> tuple[list[float], str]:

@@ -11,7 +11,7 @@ OUT_DIR gets, atomically (temporary folder renamed at the end):
 | `timeseries.csv` | run_summary.analyse's time series: t, eps_dot_zx, eps_dot_zz, eps_zx, eps_zz, tan_psi, vx_cm, vx_mid, nu, h_surface, p_f0, I_mid |
 | `summary.json` | run_summary.summary (regime, outcome, t_trig, t_fail, tan psi+, <R>, t_c, Eq. 23 check, ...) and the failure rules' parameters |
 | `grain_profiles.parquet` | observables.profiles on 4 d slices every d: t, z, z_mean, nu, vx, vy, vz |
-| `fluid_profiles.parquet` | the raw fluid profiles (one row per lattice layer per sample) |
+| `fluid_profiles.parquet` | the raw fluid profiles (one row per lattice layer per sample), values in single precision |
 | `contact_series.csv` | per contact sample: t, Z, n_contacts, a_c, theta_c, theta_sigma, mu, sigma_zz |
 | `snapshot.parquet` | Fig. 3's numbers at its default time (figures.fig03.snapshot): every grain, the strongest contacts, p_f(z) |
 
@@ -52,6 +52,15 @@ def _clean(x):
     return x
 
 
+def _fluid_single(fluid):
+    """The fluid profiles with their values (p_f, velocities, solid fraction) in single
+    precision (7 significant digits; t and z stay double, they are the keys): a third less
+    to commit, the largest part of a record."""
+    keys = ("t", "z")
+    return fluid.astype({c: np.float32 for c in fluid.columns if c not in keys
+                         and np.issubdtype(fluid[c].dtype, np.floating)})
+
+
 def reduce_run(run_dir: str, out_dir: str) -> dict:
     """Write the reduced record of run_dir into out_dir (module docstring); returns the summary."""
     run = schema.load_run(run_dir)
@@ -68,7 +77,8 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
         from .figures import _common, fig03
         _common.fine_profiles(run).to_parquet(os.path.join(tmp, "grain_profiles.parquet"), index=False)
         if run.fluid is not None:
-            run.fluid.to_parquet(os.path.join(tmp, "fluid_profiles.parquet"), index=False)
+            _fluid_single(run.fluid).to_parquet(os.path.join(tmp, "fluid_profiles.parquet"), index=False,
+                                                compression="zstd")
         if run.contacts is not None and len(run.contacts):
             ob.contact_series(run.contacts, run.grains, run.meta).to_csv(os.path.join(tmp, "contact_series.csv"),
                                                                         index=False)

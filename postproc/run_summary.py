@@ -125,6 +125,13 @@ def contacts(run):
 
 def contact_averages(run) -> dict:
     """See the module docstring; NaN where the run has no contacts or no such window."""
+    cache = run.extra.setdefault("_analysis", {})
+    if "contact_averages" not in cache:
+        cache["contact_averages"] = _contact_averages(run)
+    return dict(cache["contact_averages"])
+
+
+def _contact_averages(run) -> dict:
     nan = np.nan
     out = {"Z_creep": nan, "a_c_creep": nan, "theta_c_creep": nan, "theta_sigma_creep": nan,
            "a_c0": nan, "theta_c0": nan, "theta_c_trig": nan, "n_contact_creep": 0}

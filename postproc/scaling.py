@@ -42,13 +42,14 @@ import itertools
 import json
 import os
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from . import run_summary
 
-__all__ = ["curves", "flow_numbers", "compare", "block_error", "main", "N_GRID", "N_BLOCKS"]
+__all__ = ["curves", "flow_numbers", "run_labels", "compare", "block_error", "main", "N_GRID", "N_BLOCKS"]
 
 N_GRID = 60
 N_BLOCKS = 10
@@ -110,6 +111,15 @@ def _line_rms(x, y):
     return float(np.sqrt(np.mean((y - np.polyval(p, x)) ** 2))), float(p[0])
 
 
+def run_labels(cs: list[dict], paths) -> list[str]:
+    """One label per run: "eta=<value>", with the run's folder name added where two runs
+    share a viscosity (their JSON rows and legend entries would otherwise collide)."""
+    labels = [f"eta={c['eta']:g}" for c in cs]
+    if len(set(labels)) < len(labels):
+        labels = [f"{lab} ({Path(p).name})" for lab, p in zip(labels, paths)]
+    return labels
+
+
 def compare(cs: list[dict], labels: list[str]) -> list[dict]:
     """Per pair of runs: one row for R (curve 'R') and one per curve (the module docstring);
     the common range x_max."""
@@ -160,7 +170,7 @@ def main(argv=None) -> int:
     except (ValueError, OSError, KeyError) as e:
         print(f"scaling: error: {e}", file=sys.stderr)
         return 2
-    labels = [f"eta={c['eta']:g}" for c in cs]
+    labels = run_labels(cs, a.runs)
     pairs = compare(cs, labels)
     fig, axes = plt.subplots(1, 3, figsize=(11, 3.3))
     rows = []

@@ -29,11 +29,19 @@ def folders(tmp_path_factory):
     return raw, rec
 
 
+# A record keeps the fluid profiles' values in single precision (rounding 6e-8 relative), so
+# what a figure draws from them agrees to ~1e-7 of the column's scale; everything else is exact.
+# A wrong quantity, window or run differs by far more.
+RTOL = 1e-6
+
+
 def _same_table(a: pd.DataFrame, b: pd.DataFrame, name: str):
     assert list(a.columns) == list(b.columns) and len(a) == len(b), name
     for c in a.columns:
         if pd.api.types.is_numeric_dtype(a[c]) and pd.api.types.is_numeric_dtype(b[c]):
-            np.testing.assert_allclose(a[c].to_numpy(float), b[c].to_numpy(float), rtol=1e-9, atol=1e-12,
+            x, y = a[c].to_numpy(float), b[c].to_numpy(float)
+            scale = np.nanmax(np.abs(x)) if np.isfinite(x).any() else 0.0
+            np.testing.assert_allclose(x, y, rtol=RTOL, atol=RTOL * scale + 1e-12,
                                        equal_nan=True, err_msg=f"{name}: column {c}")
         else:
             pd.testing.assert_series_equal(a[c], b[c], obj=f"{name}: column {c}")
@@ -44,6 +52,12 @@ def test_record_is_a_record(folders):
     assert records.is_record(rec[0]) and not records.is_record(raw[0])
     run = records.load_record(rec[0])
     assert run.grains is None and run.contacts is None and run.fluid is not None
+    import os
+    import pyarrow.parquet as pq
+    kinds = {f.name: str(f.type) for f in pq.read_schema(os.path.join(rec[0], "fluid_profiles.parquet"))}
+    assert kinds["t"] == kinds["z"] == "double" and kinds["p_f"] == kinds["ux"] == "float"
+    raw_fluid = pd.read_parquet(os.path.join(raw[0], "fluid_profiles.parquet")).sort_values(["t", "z"])
+    np.testing.assert_allclose(run.fluid["p_f"], raw_fluid["p_f"], rtol=1e-7, atol=1e-7 * raw_fluid["p_f"].abs().max())
 
 
 @pytest.mark.parametrize("key", FROM_RUNS)

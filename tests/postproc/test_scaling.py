@@ -57,3 +57,16 @@ def test_bad_input_is_refused_with_one_line(runs, tmp_path, capsys):
     assert scaling.main([runs["ref"], str(other), "--out", str(tmp_path / "y")]) == 2
     assert "not of one bed" in capsys.readouterr().err
     assert not (tmp_path / "y.json").exists()
+
+
+def test_two_runs_at_one_viscosity_keep_apart(runs, tmp_path):
+    # e.g. two seeds, or a rerun: the labels (legend, JSON rows, pairs) name the run folders
+    import shutil
+    twin = tmp_path / "ref_twin"
+    shutil.copytree(runs["ref"], twin)
+    assert scaling.main([runs["ref"], str(twin), runs["fast"], "--out", str(tmp_path / "w")]) == 0
+    info = json.load(open(tmp_path / "w.json"))
+    labels = [r["label"] for r in info["runs"]]
+    assert len(set(labels)) == 3 and labels[1] == "eta=0.0025 (ref_twin)"
+    first = [p for p in info["pairs"] if p["curve"] == "R"][0]
+    assert first["a"] != first["b"] and first["R_a"] == pytest.approx(first["R_b"])

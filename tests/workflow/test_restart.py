@@ -67,7 +67,7 @@ def test_run_backend_checks(tmp_path, monkeypatch):
     (d / "checkpoints" / "s1").write_text("x")
     assert run_backend.find_checkpoint(str(d)).endswith("checkpoints")
     assert "missing outputs" in run_backend.check_outputs(str(d))
-    for f in run_backend.RUN_FILES:
+    for f in run_backend.RAW_FILES:
         (d / f).write_text("x")
     (d / "run.json").write_text(json.dumps({"status": "running"}))
     assert "status 'running'" in run_backend.check_outputs(str(d))

@@ -90,7 +90,7 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
                 g = synthetic.gdot_for_R(meta, synthetic.R_truth(float(th), float(n)), t_end, dt)
                 hist = (lambda t, nu0=float(n), g=g: synthetic.creep_history(t, nu0, gdot_creep=g))
             synthetic.make_run(d, meta, t_end=t_end, dt=dt, seed=k, noise_v=1e-5, history=hist)
-            paths_run += [os.path.join(d, f) for f in wfutil.RUN_FILES]
+            paths_run += [os.path.join(d, f) for f in wfutil.RAW_FILES]
     if config.get("repose", {}).get("enabled"):   # dry tilting tests: theta_r = the synthetic truth
         for n in config["repose"]["nu0"]:
             d = os.path.join(tree, "results", prof, "repose", f"nu{wfutil.nu_tag(n)}")

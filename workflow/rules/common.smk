@@ -53,7 +53,7 @@ def run_inputs(backend, nu0, theta):
     """The files of one run the analysis reads: its raw outputs, or with config
     `inputs: records` its reduced record (postproc.records), so that nothing is simulated."""
     d = wfutil.run_dir(PROFILE, backend, nu0, theta)
-    files = RECORD_FILES if FROM_RECORDS else wfutil.RUN_FILES
+    files = RECORD_FILES if FROM_RECORDS else wfutil.RAW_FILES
     return [f"{d}/{f}" for f in files]
 
 

@@ -14,7 +14,7 @@ if not FROM_RECORDS:   # config inputs: records: the records are the inputs, not
             bed="results/{profile}/beds/bed_nu{nu0}.parquet",
             bedmeta="results/{profile}/beds/bed_nu{nu0}.json",
         output:
-            expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RUN_FILES),
+            expand("results/{{profile}}/{{backend}}/nu{{nu0}}_th{{theta}}/{f}", f=wfutil.RAW_FILES),
         params:
             out=lambda wc, output: os.path.dirname(output[0]),
             run_profile=RUN_PROFILE,
