@@ -34,7 +34,36 @@ def contact_engines():
                             [Law2_ScGeom_ViscElPhys_Basic()])]
 
 
-def relax(g_mag, P, tol=0.01, damping=0.4, max_steps=200000, check_every=200):
+def relax_stages(kn_from, kn_to, factor=10.0):
+    """Normal stiffnesses [N/m] of the pre-relaxation's stages: kn_from x factor, x factor^2,
+    ... while below kn_to, then kn_to. One stage (kn_to) when the bed's preparation
+    stiffness kn_from is unknown (None) or within a factor `factor` of kn_to."""
+    if not kn_from or kn_from * factor >= kn_to:
+        return [float(kn_to)]
+    stages, k = [], float(kn_from) * factor
+    while k < kn_to:
+        stages.append(k)
+        k *= factor
+    return stages + [float(kn_to)]
+
+
+def set_contact_stiffness(P, kn):
+    """Give the material and every existing contact the contact law of P at normal stiffness
+    kn [N/m] (tangential kn x kt_over_kn; both dampings scaled by sqrt(kn / P kn), which keeps
+    the restitution). Per-contact values; the material holds twice each (in series)."""
+    import math
+    from yade import O
+
+    s = math.sqrt(kn / P["kn"])
+    kn_c, ks_c, cn_c, cs_c = kn, P["kt_over_kn"] * kn, P["gamma_n"] * s, P["gamma_t"] * s
+    mat = O.materials[0]
+    mat.kn, mat.ks, mat.cn, mat.cs = 2 * kn_c, 2 * ks_c, 2 * cn_c, 2 * cs_c
+    for i in O.interactions:
+        if i.isReal:
+            i.phys.kn, i.phys.ks, i.phys.cn, i.phys.cs = kn_c, ks_c, cn_c, cs_c
+
+
+def relax(g_mag, P, die, kn_from=None, tol=0.01, damping=0.4, stage_time=0.2, check_every=200):
     """Bring the loaded bed to rest under the run's own contact law before t = 0.
 
     A bed is prepared with the preparation profile's (softer) contacts and without
@@ -43,24 +72,42 @@ def relax(g_mag, P, tol=0.01, damping=0.4, max_steps=200000, check_every=200):
     mean grain speed ~1e-2 m/s in the first 25 ms of a dry tilt). This relaxes the bed,
     untilted, under the vertical gravity g_mag [m/s^2] (the run's effective weight) with
     local damping until the unbalanced-force ratio < tol, then zeroes all velocities and
-    resets the clock. Positions move by ~ the overlaps (~ d / kappa). Returns
-    (steps, unbalanced ratio)."""
+    resets the clock. Positions move by ~ the overlaps (~ d / kappa).
+
+    A law much stiffer than the preparation's (kn_from [N/m], the bed's preparation kn)
+    turns the stored overlaps into forces hundreds of times the weight, which throw the
+    grains apart (the paper's kn = 1e6 on a bed prepared at 3e3). The stiffness is then
+    raised in stages (relax_stages: x10 each), each relaxed below tol, the last one the
+    run's law.
+    Each stage may take up to stage_time [s] of simulated time; a stage that does not
+    reach tol calls die(one line) and nothing is handed on. Returns (steps, unbalanced
+    ratio, stages [N/m])."""
     from yade import O, utils
     from yade.wrapper import ForceResetter, NewtonIntegrator
 
+    stages = relax_stages(kn_from, P["kn"])
     engines, dt = O.engines, O.dt
     O.engines = [ForceResetter(), *contact_engines(), NewtonIntegrator(damping=damping, gravity=(0, 0, -g_mag))]
     O.dt = P["dt_dem"]
+    max_steps = int(round(stage_time / O.dt))
     steps, ub = 0, float("inf")
-    while steps < max_steps:
-        O.run(check_every, True)
-        steps += check_every
-        ub = utils.unbalancedForce()
-        if ub < tol:
-            break
+    for n, kn in enumerate(stages):
+        set_contact_stiffness(P, kn)   # the last stage: exactly the material build_scene made from P
+        done, ub = 0, float("inf")
+        while done < max_steps:
+            O.run(check_every, True)
+            done += check_every
+            ub = utils.unbalancedForce()
+            if ub < tol:
+                break
+        steps += done
+        if not ub < tol:
+            die(f"pre-relaxation did not reach rest: unbalanced force ratio {ub:.3g} (tol {tol}) after "
+                f"{done * O.dt:.3g} s at kn = {kn:.3g} N/m (stage {n + 1} of {len(stages)}, from the bed's "
+                f"preparation kn = {kn_from} N/m to the run's {P['kn']:.3g} N/m)")
     for b in O.bodies:
         b.state.vel = (0, 0, 0)
         b.state.angVel = (0, 0, 0)
     O.engines, O.dt = engines, dt
     O.resetTime()
-    return steps, ub
+    return steps, ub, stages

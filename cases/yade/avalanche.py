@@ -31,8 +31,10 @@ z = 0 and is the fluid's no-slip bottom; the fluid top (constant excess pressure
 z_base + H_s + H_f_extra_d d, rounded up to a whole number of dx.
 Buoyancy: the fluid has no body force; the engine adds -rho_f V g to every grain.
 Before t = 0 the bed is relaxed dry and untilted under the run's contact law and the
-buoyant weight (yadescene.relax: the preparation used softer contacts), then all
-velocities are zeroed and the clock reset.
+buoyant weight (yadescene.relax: the preparation used softer contacts; a law more than 10x
+stiffer than the preparation's is reached in x10 stages, each relaxed), then all
+velocities are zeroed and the clock reset; a bed that does not come to rest stops the run
+(exit 2, one line) before anything is written.
 """
 import math
 import os
@@ -125,7 +127,8 @@ if resume:
 else:
     yadescene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
     # at rest under the run's contact law and buoyant weight before t = 0 (yadescene.relax)
-    relax_steps, relax_ub = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P)
+    relax_steps, relax_ub, relax_kn = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P, die,
+                                                      kn_from=meta.get("preparation", {}).get("kn"))
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                            interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
@@ -138,7 +141,7 @@ else:
         NewtonIntegrator(damping=0.0, gravity=gvec, label="newton"),
     ]
     O.dt = P["dt_dem"]
-    state = {"parts": 0, "wall": 0.0, "relax": {"steps": relax_steps, "unbalanced": relax_ub}}
+    state = {"parts": 0, "wall": 0.0, "relax": {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}}
 fluid.threads = int(P["threads"])   # the fluid's OpenMP threads (YADE's DEM: yade -j, default 1)
 try:
     fluid.build() if not resume else None   # all lattice checks (tau, whole dx, ...) before any output

@@ -82,7 +82,7 @@ yadescene.build_scene(bed, meta, P, meta["z_base"] + meta["H_s"] + 40 * d)
 newton = NewtonIntegrator(damping=0.0, gravity=(0, 0, -P["g"]))
 O.engines = [ForceResetter(), *yadescene.contact_engines(), newton]
 O.dt = P["dt_dem"]
-relax_steps, relax_ub = yadescene.relax(P["g"], P)   # at rest under this contact law before tilting
+relax_steps, relax_ub, relax_kn = yadescene.relax(P["g"], P, die, kn_from=meta.get("preparation", {}).get("kn"))   # at rest under this contact law before tilting
 mobile = [b for b in O.bodies if b.dynamic]
 
 
@@ -180,7 +180,7 @@ res = {
                  "and not smaller than over the quarter before (holds ending above v_flow but slowing down "
                  "are extended by up to 8 quarters)",
     "history": history, "stop_history": stop_history, "parameters": P, "dry": True,
-    "pre_relaxation": {"steps": relax_steps, "unbalanced": relax_ub},
+    "pre_relaxation": {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn},
     "versions": {"yade": yade_config.version, "git_commit": commit}, "wall_time_s": time.time() - t0,
 }
 res |= ({"theta_r_deg": res["theta_stop_deg"], "theta_r_err_deg": res["theta_stop_err_deg"], "theta_r_from": "stop"}

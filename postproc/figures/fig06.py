@@ -1,7 +1,10 @@
 """Fig. 6: excess pore pressure at the base p_f(z=0, t) and dilatancy tan psi(t) for
 several nu_0, with the paper's trigger t_trig (dashed line, dot at psi = 0) and the end of
 dilation t_fail (dotted; postproc.failure) of the beds that fail; the tilt transient
-(excluded from every decision) shaded."""
+(excluded from every decision) shaded. tan psi is not drawn where the bed is at rest
+(|eps_dot_zx| < rest_rate): there it is the ratio of two noises (the arrested dense beds
+reach |tan psi| ~ 60 at |eps_dot_zx| ~ 1e-8 .. 3e-5 1/s, where a creeping or flowing bed
+shears at 0.1 1/s and more), and would set the panel's range."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -12,9 +15,15 @@ from ..observables import running_median
 from ._common import analyse, as_run, colours, label_run, long_table, save
 
 
-def make(runs, out_base: str, smooth: int = 9) -> dict:
+def moving(ts: pd.DataFrame, values, rest_rate: float) -> np.ndarray:
+    """``values`` (one per sample of ts) where the bed shears (|eps_dot_zx| >= rest_rate,
+    1/s, either sign), NaN where it is at rest."""
+    return np.where(np.abs(ts["eps_dot_zx"].to_numpy(float)) >= rest_rate, np.asarray(values, float), np.nan)
+
+
+def make(runs, out_base: str, smooth: int = 9, rest_rate: float = 1e-3) -> dict:
     """tan psi is drawn raw (thin) and median-filtered over ``smooth`` samples (the
-    trigger filter, thick)."""
+    trigger filter, thick), both only where the bed shears (``moving``)."""
     runs = sorted((as_run(r) for r in runs), key=lambda r: r.nu_0)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.5, 3.3))
     rows = []
@@ -25,10 +34,11 @@ def make(runs, out_base: str, smooth: int = 9) -> dict:
         if "p_f0" in ts:
             a1.plot(ts["t"], ts["p_f0"], color=c, label=lab)
             rows.append(long_table("a", s, ts["t"], ts["p_f0"], "t_s", "p_f0_Pa"))
-        f = running_median(ts["tan_psi"], smooth)
-        a2.plot(ts["t"], ts["tan_psi"], color=c, lw=0.4, alpha=0.5)
+        f = moving(ts, running_median(ts["tan_psi"], smooth), rest_rate)
+        raw = moving(ts, ts["tan_psi"], rest_rate)
+        a2.plot(ts["t"], raw, color=c, lw=0.4, alpha=0.5)
         a2.plot(ts["t"], f, color=c, lw=1.5, label=lab)
-        rows += [long_table("b", s + ":raw", ts["t"], ts["tan_psi"], "t_s", "tan_psi"),
+        rows += [long_table("b", s + ":raw", ts["t"], raw, "t_s", "tan_psi"),
                  long_table("b", s + ":filtered", ts["t"], f, "t_s", "tan_psi")]
         tt, tf = trig["t_trig"], trig["t_fail"]
         if np.isfinite(tt):

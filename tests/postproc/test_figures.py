@@ -65,6 +65,15 @@ def test_fig06_trigger_marked(runs, tmp_path):
         assert len(pa) > 5 and (pa["y"] <= 1e-9).all()   # suction while the bed dilates
 
 
+def test_fig06_rest_not_drawn():
+    """tan psi where the bed is at rest is the ratio of two noises: not drawn; a bed that
+    slides back (eps_dot_zx < 0) is moving and stays."""
+    ts = pd.DataFrame({"eps_dot_zx": [1e-8, 0.5, 2e-5, -0.5, 1e-3]})
+    tan_psi = [-10.0, 0.1, -50.0, 0.2, 0.05]
+    got = fig06.moving(ts, tan_psi, 1e-3)
+    np.testing.assert_array_equal(got, [np.nan, 0.1, np.nan, 0.2, 0.05])
+
+
 def test_fig13_fit(runs, tmp_path):
     res = fig13.make(runs, str(tmp_path / "fig13"))
     tab = _check_files(res)
