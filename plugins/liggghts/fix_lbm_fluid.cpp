@@ -196,8 +196,7 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   if (!have_zTop_) fail("keyword 'z_top' (height of the top face of the fluid [m]) is required");
   if (!(zTop_ > zBottom_)) fail("keyword 'z_top' must be > z_bottom [m]");
   try {
-    lbm::FluidParams p;
-    lbm::dem_coupling::set_z_faces(p, bottom_, top_);
+    lbm::dem_coupling::z_faces(bottom_, top_);   // names and pairing checked here, used in build_fluid
   } catch (const std::invalid_argument &e) {
     fail(std::string("keywords 'top', 'bottom': ") + e.what());
   }

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "params.hpp"
 
@@ -73,13 +74,19 @@ inline Face top_face(const std::string& name) {
   throw std::invalid_argument("top = '" + name + "' must be 'pressure', 'noslip' or 'periodic'");
 }
 
-// Top and bottom faces together: both periodic or neither.
-inline void set_z_faces(FluidParams& p, const std::string& bottom, const std::string& top) {
+// The bottom and top faces by name, checked together: both periodic or neither.
+inline std::pair<Face, Face> z_faces(const std::string& bottom, const std::string& top) {
   const Face b = bottom_face(bottom), t = top_face(top);
   if ((top == "periodic") != (bottom == "periodic"))
     throw std::invalid_argument("top and bottom must both be 'periodic' or neither");
-  p.faces[4] = b;
-  p.faces[5] = t;
+  return {b, t};
+}
+
+// Set p's bottom and top faces (z_faces).
+inline void set_z_faces(FluidParams& p, const std::string& bottom, const std::string& top) {
+  const auto f = z_faces(bottom, top);
+  p.faces[4] = f.first;
+  p.faces[5] = f.second;
 }
 
 // Collision operator by name: "TRT" or "BGK".
