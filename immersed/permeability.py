@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import argparse
 import itertools
-import json
 import math
 import os
 import sys
@@ -53,6 +52,7 @@ import numpy as np
 import pandas as pd
 
 from immersed import packing, provenance
+from immersed import bedio
 
 PROG = "permeability.py"
 COLUMNS = ["phi", "seed", "N", "L", "d_mean", "d_sauter", "d_over_dx", "n_cells", "scheme", "eta", "c", "tau",
@@ -203,10 +203,7 @@ def main(argv=None):
     meta = dict(program=PROG, code_version=provenance.code_version(), d_mean=a.d_mean, d_ratio=a.d_ratio, box_d=a.box,
                 seed=a.seed, rho=a.rho, Re_target=a.re, rtol=a.rtol, collision="TRT", magic=3.0 / 16.0,
                 reference="van der Hoef, Beetstra & Kuipers, J. Fluid Mech. 528, 233 (2005)")
-    tmp = os.path.join(a.out, ".run.json.tmp")
-    with open(tmp, "w") as fh:
-        json.dump(meta, fh, indent=1)
-    os.replace(tmp, os.path.join(a.out, "run.json"))
+    bedio.write_json(os.path.join(a.out, "run.json"), meta)
     packs = {}
     for phi, dd, scheme, eta, c, shift in itertools.product(a.phi, a.d_over_dx, a.scheme, a.eta, a.lattice_velocity,
                                                            a.radius_shift):
@@ -225,9 +222,7 @@ def main(argv=None):
               f"k/k_vdH {row['k_ratio']:.4f}  F {row['F']:.2f} (vdH {row['F_vdH']:.2f})  "
               f"{row['steps']} steps {row['wall_s']:.0f} s", flush=True)
         done = pd.concat([done, pd.DataFrame([row])[COLUMNS]], ignore_index=True) if len(done) else pd.DataFrame([row])[COLUMNS]
-        tmp = csv + ".tmp"
-        done.to_csv(tmp, index=False)
-        os.replace(tmp, csv)
+        bedio.atomic_write(csv, lambda tmp: done.to_csv(tmp, index=False))
     return 0
 
 

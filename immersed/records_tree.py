@@ -24,6 +24,8 @@ import sys
 
 import yaml
 
+from immersed import bedio
+
 PROG = "records_tree.py"
 
 
@@ -98,10 +100,11 @@ def build(records: str, set_up: str, beds: str, repose: str | None, base: str, c
     d = os.path.dirname(config_out)
     if d:
         os.makedirs(d, exist_ok=True)
-    with open(config_out + ".tmp", "w") as fh:
-        fh.write(f"# written by python -m immersed.records_tree from {base} and the records in {records}\n")
-        yaml.safe_dump(cfg, fh, sort_keys=False)
-    os.replace(config_out + ".tmp", config_out)
+    def w(tmp):
+        with open(tmp, "w") as fh:
+            fh.write(f"# written by python -m immersed.records_tree from {base} and the records in {records}\n")
+            yaml.safe_dump(cfg, fh, sort_keys=False)
+    bedio.atomic_write(config_out, w)
     return cfg
 
 

@@ -276,10 +276,12 @@ def clean_json(x):
 
 def write_json(path, obj):
     import json
-    tmp = f"{path}.tmp"
-    with open(tmp, "w") as fh:
-        json.dump(clean_json(obj), fh, indent=1, allow_nan=False)
-    os.replace(tmp, path)
+    from immersed.bedio import atomic_write
+
+    def w(tmp):
+        with open(tmp, "w") as fh:
+            json.dump(clean_json(obj), fh, indent=1, allow_nan=False)
+    atomic_write(path, w)
 
 
 # ------------------------------------------------------------------ parameters in the graph

@@ -23,12 +23,13 @@ from __future__ import annotations
 import argparse
 import glob
 import json
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from immersed.bedio import atomic_write
 
 from postproc import observables as O
 from postproc import schema
@@ -116,9 +117,7 @@ def main(argv=None):
     print(f"regime {trig['regime']}, {outcome}: t_trig {trig['t_trig']:.4g} s, t_fail {trig['t_fail']:.4g} s, "
           f"tan_psi+ {trig['tan_psi_plus']:.3g}{pmax}")
     if a.csv:
-        tmp = a.csv + ".tmp"
-        ts.to_csv(tmp, index=False)
-        os.replace(tmp, a.csv)
+        atomic_write(a.csv, lambda tmp: ts.to_csv(tmp, index=False))
     return 0
 
 

@@ -40,12 +40,13 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import os
 import sys
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from immersed.bedio import atomic_write
 
 from . import run_summary
 
@@ -191,9 +192,10 @@ def main(argv=None) -> int:
                       "t_trig_over_tc": c["t_trig_over_tc"], **flow_numbers(r)}
                      for p, lab, c, r in zip(a.runs, labels, cs, runs)],
             "pairs": pairs, "n_grid": N_GRID}
-    with open(a.out + ".json.tmp", "w") as fh:
-        json.dump(info, fh, indent=1, default=float)
-    os.replace(a.out + ".json.tmp", a.out + ".json")
+    def w(tmp):
+        with open(tmp, "w") as fh:
+            json.dump(info, fh, indent=1, default=float)
+    atomic_write(a.out + ".json", w)
     for p in pairs:
         if p["curve"] == "R":
             print(f"scaling: {p['a']} vs {p['b']}: <R> {p['R_a']:.4g} vs {p['R_b']:.4g} (uncertainty {p['fluct']:.3g}: "

@@ -29,6 +29,8 @@ import time
 import numpy as np
 import pandas as pd
 
+from immersed.bedio import atomic_write
+
 def _helpers():
     """lbmcore and the validation cases (immersed.lbmcases: the same definitions and reference
     values as the solver's tests). ImportError with the reason when lbmcore is not built."""
@@ -100,8 +102,7 @@ def main(argv=None):
     d = os.path.dirname(a.out)
     if d:
         os.makedirs(d, exist_ok=True)
-    df.to_csv(a.out + ".tmp", index=False)
-    os.replace(a.out + ".tmp", a.out)
+    atomic_write(a.out, lambda tmp: df.to_csv(tmp, index=False))
     print(f"validation_data: wrote {a.out} ({len(df)} rows)")
 
 

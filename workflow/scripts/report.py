@@ -4,6 +4,7 @@ import json
 import os
 
 from immersed import wfutil
+from immersed.bedio import atomic_write
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
@@ -165,7 +166,10 @@ for f in figs:
     L += [f"![Fig. {f['figure']}]({base}.png)", "",
           f"[PDF]({base}.pdf) · [data]({base}.csv) · inputs: {len(f['inputs'])}", ""]
 
-with open(out + ".tmp", "w") as fh:
-    fh.write("\n".join(L))
-os.replace(out + ".tmp", out)
+def write_report(tmp):
+    with open(tmp, "w") as fh:
+        fh.write("\n".join(L))
+
+
+atomic_write(out, write_report)
 print(f"report: {out}: {len(runs)} runs, {len(figs)} figures ({n_ok} ok)")
