@@ -80,6 +80,8 @@ paper-figures-inside: build-inside
 	for r in records/paper/scaling/*/; do [ -d "$$r" ] || continue; b=$$(basename "$$r"); \
 	  python -m postproc.scaling "records/paper/grid/$$(echo "$$b" | sed 's/_eta[0-9.]*_/_eta0.0025_/')" "$$r" \
 	    --out "results/paper/scaling/$$b" || exit 1; done
+	# numerical checks: each check record against its baseline (records/paper/checks/pairs.yaml)
+	python -m postproc.checks records/paper/checks/pairs.yaml --out results/paper/checks/checks
 
 clean:
 	rm -rf build build.configure.log

@@ -1,0 +1,11 @@
+# Numerical checks of the production set-up: each check record against the run it differs
+# from in one numerical choice (python -m postproc.checks; make paper-figures).
+- check: nu0.63_th26_eta0.0025_c3
+  baseline: nu0.63_th26_eta0.0025_c6
+  what: fluid compressibility (lattice velocity 3 vs 6 m/s)
+- check: nu0.63_th26_eta0.0025_c3_dx14
+  baseline: nu0.63_th26_eta0.0025_c3
+  what: resolution (d/dx 14 vs 10)
+- check: nu0.63_th26_eta0.0025_c6_rs0.03_kn1e6
+  baseline: ../grid/nu0.63_th26_eta0.0025_c6_rs0.03
+  what: contact stiffness (the paper's kn 1e6 N/m vs 1e4 N/m)
