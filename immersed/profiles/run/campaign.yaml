@@ -1,7 +1,10 @@
 # Run parameters of the paper campaign (workflow/config/paper.yaml: run_profile campaign) on
 # the paper's beds (prepare profile paper). Against paper.yaml:
 #  - contacts as in quick.yaml (kn = 1e4 N/m, kappa >= 1e4 on beds up to H_s ~ 25 d; dt_DEM
-#    1e-6 s; restitution as the paper's); one check run at the paper's kn = 1e6 N/m;
+#    1e-6 s; restitution as the paper's), ~2.7x cheaper than the paper's kn = 1e6 N/m (dt_DEM
+#    1e-7 s); on the dense 0.63 bed's first 0.1 s kn = 1e6 gives the same strain within 9 %
+#    and nu change within 3 %, a first slip 52 % faster under a 49 % deeper suction
+#    (records/paper/checks, postproc/checks.py);
 #  - viscosity eta/10 (0.0025 Pa s): the paper's own Eqs. 30 and 35 put the failure of a
 #    dense bed at ~10-20 s at its viscosity, beyond any budget here; the creep time scale
 #    t_c of Eq. 30 is proportional to eta, so the runs are compared on t/t_c (the scaling is
