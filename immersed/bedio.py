@@ -105,6 +105,14 @@ def write_json(path, obj):
     atomic_write(path, w)
 
 
+def write_text(path, text):
+    """A text file, atomically."""
+    def w(tmp):
+        with open(tmp, "w") as f:
+            f.write(text)
+    atomic_write(path, w)
+
+
 def write_table(path, df):
     """DataFrame -> parquet (or csv, by suffix), atomically."""
     path = Path(path)

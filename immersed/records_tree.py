@@ -100,11 +100,8 @@ def build(records: str, set_up: str, beds: str, repose: str | None, base: str, c
     d = os.path.dirname(config_out)
     if d:
         os.makedirs(d, exist_ok=True)
-    def w(tmp):
-        with open(tmp, "w") as fh:
-            fh.write(f"# written by python -m immersed.records_tree from {base} and the records in {records}\n")
-            yaml.safe_dump(cfg, fh, sort_keys=False)
-    bedio.atomic_write(config_out, w)
+    bedio.write_text(config_out, f"# written by python -m immersed.records_tree from {base} and the records in "
+                                 f"{records}\n" + yaml.safe_dump(cfg, sort_keys=False))
     return cfg
 
 

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from immersed.bedio import atomic_write
+from immersed.bedio import atomic_write, write_text
 
 from . import run_summary
 from .records import load_any
@@ -68,7 +68,7 @@ def compare(check, baseline, what: str = "") -> pd.DataFrame:
     diff = "; ".join(f"{k} {u} vs {v}" for k, (u, v) in differing_parameters(check.meta, baseline.meta).items())
     rows = []
     for key, label in QUANTITIES:
-        rel = (c[key] - b[key]) / abs(b[key]) if b[key] not in (0.0,) and np.isfinite(b[key]) else np.nan
+        rel = (c[key] - b[key]) / abs(b[key]) if b[key] != 0 and np.isfinite(b[key]) else np.nan
         rows.append({"check": os.path.basename(os.path.normpath(check.path)),
                      "baseline": os.path.basename(os.path.normpath(baseline.path)), "what": what, "T_s": T,
                      "quantity": key, "label": label, "check_value": c[key], "baseline_value": b[key],
@@ -118,11 +118,7 @@ def main(argv=None) -> int:
         os.makedirs(d, exist_ok=True)
     atomic_write(a.out + ".csv", lambda tmp: tab.to_csv(tmp, index=False))
     md = markdown(tab)
-
-    def w(tmp):
-        with open(tmp, "w") as fh:
-            fh.write(md)
-    atomic_write(a.out + ".md", w)
+    write_text(a.out + ".md", md)
     print(md, end="")
     return 0
 

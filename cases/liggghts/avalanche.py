@@ -175,11 +175,15 @@ G_FMT = "%d %d " + " ".join(["%.12g"] * 10)
 C_FMT = " ".join(["%.12g"] * 12)   # compute columns are doubles (ids too)
 
 
+def mean_mobile_mass():
+    """Mean mass of the mobile grains [kg]."""
+    return float(np.mean(P["rho_s"] * 4.0 / 3.0 * math.pi * bed.r[~bed.fixed].to_numpy() ** 3))
+
+
 def relax_ke_stop():
     """Kinetic energy [J] of the mobile grains below which the pre-relaxation is at rest:
     that of every grain at the mean mass moving at 1e-6 m/s."""
-    m_mean = float(np.mean(P["rho_s"] * 4.0 / 3.0 * math.pi * bed.r[~bed.fixed].to_numpy() ** 3))
-    return 0.5 * int((~bed.fixed).sum()) * m_mean * 1e-12
+    return 0.5 * int((~bed.fixed).sum()) * mean_mobile_mass() * 1e-12
 
 
 def relax_block(n0):
@@ -191,7 +195,7 @@ def relax_block(n0):
     the contacts, are not zeroed)."""
     if n0 != 0:
         return ""
-    m_mean = float(np.mean(P["rho_s"] * 4.0 / 3.0 * math.pi * bed.r[~bed.fixed].to_numpy() ** 3))
+    m_mean = mean_mobile_mass()
     ke_stop = relax_ke_stop()
     geff = P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"]
     return f"""fix relaxg all gravity {geff!r} vector 0 0 -1
@@ -313,9 +317,10 @@ while state["step"] < n_end:
     rel = re.findall(r"^RELAXED step (\S+) ke (\S+)$", info["text"], re.M)
     if rel:
         state["relax"] = {"steps": int(float(rel[-1][0])), "kinetic_energy_J": float(rel[-1][1])}
-        if not float(rel[-1][1]) < relax_ke_stop():   # the loop ran out (200000 steps) before rest
-            die(f"pre-relaxation did not reach rest: kinetic energy {float(rel[-1][1]):.3g} J >= "
-                f"{relax_ke_stop():.3g} J (mean grain speed 1e-6 m/s) after {state['relax']['steps']} steps "
+        ke, ke_stop = state["relax"]["kinetic_energy_J"], relax_ke_stop()
+        if not ke < ke_stop:   # the loop ran out (200000 steps) before rest
+            die(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
+                f"{ke_stop:.3g} J (mean grain speed 1e-6 m/s) after {state['relax']['steps']} steps "
                 f"at kn = {P['kn']:.3g} N/m")
     state["max_mach"] = max(state["max_mach"], info["max_mach"])
     state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])

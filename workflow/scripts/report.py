@@ -4,7 +4,7 @@ import json
 import os
 
 from immersed import wfutil
-from immersed.bedio import atomic_write
+from immersed.bedio import write_text
 
 wfutil.script_setup(snakemake)  # noqa: F821
 
@@ -166,10 +166,5 @@ for f in figs:
     L += [f"![Fig. {f['figure']}]({base}.png)", "",
           f"[PDF]({base}.pdf) · [data]({base}.csv) · inputs: {len(f['inputs'])}", ""]
 
-def write_report(tmp):
-    with open(tmp, "w") as fh:
-        fh.write("\n".join(L))
-
-
-atomic_write(out, write_report)
+write_text(out, "\n".join(L))
 print(f"report: {out}: {len(runs)} runs, {len(figs)} figures ({n_ok} ok)")
