@@ -9,7 +9,9 @@ report from records/, without simulating.
 For every record folder named nu<nu0>_th<theta>_<set-up> (postproc.records) it links
 results/<profile>/<backend>/nu<nu0>_th<theta> to it, links the bed files and the removal
 curve of --beds into results/<profile>/beds/ and the dry tilting tests of --repose into
-results/<profile>/repose/, and writes a workflow config: the --base config with
+results/<profile>/repose/; with --backend-records liggghts=FOLDER it links that backend's
+records the same way (each on a bed and angle of --records: its part of the grid,
+`backend_grids`, which figure S1 compares), and writes a workflow config: the --base config with
 `inputs: records` (the analysis reads the records: no prepare, run or repose job), the grid
 of the records found, the dry tilting tests of its beds, and `figure_errors: placeholder`
 (a figure the records cannot support says so). An existing results folder that is not such
@@ -56,10 +58,30 @@ def link(target: str, name: str) -> None:
     os.symlink(os.path.relpath(target, os.path.dirname(name)), name)
 
 
-def build(records: str, set_up: str, beds: str, repose: str | None, base: str, config_out: str,
-          backend: str = "yade") -> dict:
+def parse_backend_records(specs) -> dict[str, str]:
+    """['liggghts=records/paper/liggghts', ...] -> {backend: folder}."""
     from immersed import wfutil
-    for path, what in ((records, "--records"), (beds, "--beds"), (base, "--base")):
+    out = {}
+    for spec in specs or []:
+        name, sep, folder = spec.partition("=")
+        if not sep or not folder or name not in wfutil.KNOWN_BACKENDS:
+            die(f"--backend-records: {spec!r} must be BACKEND=FOLDER with BACKEND one of "
+                f"{', '.join(wfutil.KNOWN_BACKENDS)}")
+        out[name] = folder
+    return out
+
+
+def build(records: str, set_up: str, beds: str, repose: str | None, base: str, config_out: str,
+          backend: str = "yade", others: dict[str, str] | None = None) -> dict:
+    """Link the records of `backend` (the reference: the figures' runs) from `records` and of
+    every other backend from others[backend]; a record of another backend must be on a bed and
+    angle the reference also has (it becomes that backend's part of the grid, backend_grids)."""
+    from immersed import wfutil
+    others = dict(others or {})
+    if backend in others:
+        die(f"--backend-records: {backend} is the reference backend, its records are --records")
+    for path, what in ((records, "--records"), (beds, "--beds"), (base, "--base"),
+                       *((f, f"--backend-records {b}") for b, f in others.items())):
         if not os.path.exists(path):
             die(f"{what}: no such file or folder '{path}'")
     found = find_records(records, set_up)
@@ -80,9 +102,29 @@ def build(records: str, set_up: str, beds: str, repose: str | None, base: str, c
                 die(f"--beds: {src} is missing (the bed of a record)")
             link(src, wfutil.bed_file(prof, nu, ext))
     link(os.path.join(beds, "removal_curve.csv"), f"results/{prof}/beds/removal_curve.csv")
+    ref_points = {(nu, th) for nu, th, _ in found}
+    sub_grids: dict[str, dict[str, list[float]]] = {}
+    for b, folder in others.items():
+        recs = find_records(folder, set_up)
+        if not recs:
+            die(f"--backend-records {b}: no record named nu<nu0>_th<theta>_{set_up} in {folder}")
+        for nu, th, rec in recs:
+            if (nu, th) not in ref_points:
+                die(f"--backend-records {b}: {rec} has no {backend} record on the same bed and angle "
+                    f"(nu{nu}_th{th}_{set_up} in {records}): a cross-check backend compares with the reference")
+            link(rec, wfutil.run_dir(prof, b, nu, th))
+            sub_grids.setdefault(b, {}).setdefault(th, []).append(float(nu))
     cfg["inputs"] = "records"
-    cfg["backends"] = [backend]
-    cfg["grid"] = [{"theta": float(th), "nu0": sorted(v)} for th, v in sorted(grid.items(), key=lambda kv: float(kv[0]))]
+    cfg["backends"] = [backend, *sub_grids]
+    cfg["reference_backend"] = backend
+
+    def as_grid(g):
+        return [{"theta": float(th), "nu0": sorted(v)} for th, v in sorted(g.items(), key=lambda kv: float(kv[0]))]
+    cfg["grid"] = as_grid(grid)
+    if sub_grids:
+        cfg["backend_grids"] = {b: as_grid(g) for b, g in sub_grids.items()}
+    else:
+        cfg.pop("backend_grids", None)
     ths = [float(th) for th in grid]
     if float(cfg.get("theta_main", 26)) not in ths:
         cfg["theta_main"] = min(ths, key=lambda t: abs(t - float(cfg.get("theta_main", 26))))
@@ -113,10 +155,15 @@ def main(argv=None) -> int:
     ap.add_argument("--repose", default=None, help="folder of the dry tilting tests nu<nu0>/repose.json")
     ap.add_argument("--base", required=True, help="workflow config to start from (workflow/config/paper.yaml)")
     ap.add_argument("--config", required=True, help="workflow config to write")
+    ap.add_argument("--backend-records", action="append", metavar="BACKEND=FOLDER",
+                    help="records of another backend on some of the same beds and angles (figure S1), "
+                         "e.g. liggghts=records/paper/liggghts; repeatable")
     a = ap.parse_args(argv)
-    cfg = build(a.records, a.set_up, a.beds, a.repose, a.base, a.config)
+    cfg = build(a.records, a.set_up, a.beds, a.repose, a.base, a.config, others=parse_backend_records(a.backend_records))
     n = sum(len(g["nu0"]) for g in cfg["grid"])
-    print(f"{PROG}: {n} records linked under results/{cfg['profile']}/; config {a.config}")
+    m = {b: sum(len(g["nu0"]) for g in sub) for b, sub in cfg.get("backend_grids", {}).items()}
+    print(f"{PROG}: {n} records linked under results/{cfg['profile']}/"
+          + "".join(f", {k} of {b}" for b, k in m.items()) + f"; config {a.config}")
     return 0
 
 

@@ -94,6 +94,17 @@ def check_config(config: dict) -> None:
                             f"nu0[{tags[nu_tag(v)]}]; list each bed once")
             else:
                 tags[nu_tag(v)] = j
+    full = set(grid(config))
+    for b, sub in (config.get("backend_grids") or {}).items():
+        if b not in config["backends"]:
+            errs.append(f"  config.backend_grids.{b}: {b} is not one of backends {config['backends']}")
+        elif b == ref_backend(config):
+            errs.append(f"  config.backend_grids.{b}: the reference backend runs the whole grid (its runs "
+                        f"make the figures); give sub-grids to the other backends only")
+        extra = [f"nu0 {n} at theta {t}" for n, t in _grid_points(sub) if (n, t) not in full]
+        if extra:
+            errs.append(f"  config.backend_grids.{b}: {', '.join(extra)} not in the grid (each point must be "
+                        f"one of config.grid's)")
     tm = config.get("theta_main", 26)
     if not math.isfinite(tm) or abs(round(tm, 2) - tm) > 1e-9:
         errs.append(f"  config.theta_main = {tm!r}: a finite angle with at most 2 decimals")
@@ -134,15 +145,28 @@ def run_dir(profile: str, backend: str, nu0: str, theta: str) -> str:
     return f"results/{profile}/{backend}/nu{nu0}_th{theta}"
 
 
-def grid(config: dict) -> list[tuple[str, str]]:
-    """(nu0 tag, theta tag) of every run, in config order."""
+def _grid_points(entries) -> list[tuple[str, str]]:
     out = []
-    for g in config["grid"]:
+    for g in entries:
         for v in g["nu0"]:
             k = (nu_tag(v), theta_tag(g["theta"]))
             if k not in out:
                 out.append(k)
     return out
+
+
+def grid(config: dict, backend: str | None = None) -> list[tuple[str, str]]:
+    """(nu0 tag, theta tag) of every run, in config order; with `backend`, the runs of that
+    backend (config.backend_grids, else the whole grid)."""
+    sub = (config.get("backend_grids") or {}).get(backend) if backend else None
+    return _grid_points(sub if sub is not None else config["grid"])
+
+
+def shared_grid(config: dict) -> list[tuple[str, str]]:
+    """The grid points that more than one backend runs (what figures S1/S2 compare), in
+    config order; empty with a single backend."""
+    bs = config["backends"]
+    return [k for k in grid(config) if sum(k in grid(config, b) for b in bs) > 1]
 
 
 def beds(config: dict) -> list[str]:
@@ -162,7 +186,8 @@ def ref_backend(config: dict) -> str:
 # run selections: 'prep' (removal curve only), 'main' (all nu0 at theta_main),
 # 'fig04' (loose + dense at theta_main), 'dense_main' (the dense bed at theta_main),
 # 'dense_all' (the dense bed at every theta), 'all' (every run of the reference
-# backend), 'backends' (every run of every backend), 'none'.
+# backend), 'backends' (the beds run by more than one backend, every backend's run of
+# them), 'none'.
 FIGURES = {
     "02": ("packing fraction vs number of grains removed (preparation)", "prep"),
     "03": ("snapshot: contacts, grain velocities and excess pressure (3D render, matplotlib)",
@@ -235,8 +260,9 @@ def figure_runs(config: dict, fig: str) -> list[tuple[str, str, str]]:
         return out
     if sel == "all":
         return [(b, n, t) for n, t in g]
-    if sel == "backends":
-        return [(bb, n, t) for bb in config["backends"] for n, t in g]
+    if sel == "backends":   # the points more than one backend runs, every backend that runs them
+        return [(bb, n, t) for bb in config["backends"] for n, t in shared_grid(config)
+                if (n, t) in grid(config, bb)]
     raise KeyError(sel)
 
 

@@ -4,7 +4,7 @@
 
 rule model_fit:
     input:
-        runs=lambda wc: [f"results/{wc.profile}/analysis/{wc.backend}/nu{n}_th{t}.json" for n, t in GRID],
+        runs=lambda wc: [f"results/{wc.profile}/analysis/{wc.backend}/nu{n}_th{t}.json" for n, t in wfutil.grid(config, wc.backend)],
         repose=lambda wc: [f"results/{wc.profile}/repose/nu{wfutil.nu_tag(v)}/repose.json"
                            for v in config["repose"].get("nu0", [])] if config["repose"]["enabled"] else [],
         code=POSTPROC_CODE,

@@ -6,7 +6,7 @@ rule report:
     input:
         figures=expand("results/{{profile}}/figures/fig{fig}.json", fig=FIGS),
         constants=expand("results/{{profile}}/analysis/{backend}/constants.json", backend=BACKENDS),
-        runs=[f"results/{{profile}}/analysis/{b}/nu{n}_th{t}.json" for b in BACKENDS for n, t in GRID],
+        runs=[f"results/{{profile}}/analysis/{b}/nu{n}_th{t}.json" for b in BACKENDS for n, t in wfutil.grid(config, b)],
         repose=[f"results/{{profile}}/repose/nu{wfutil.nu_tag(v)}/repose.json" for v in config["repose"].get("nu0", [])]
         if config["repose"]["enabled"] else [],
     output:

@@ -62,6 +62,17 @@ properties:
             minimum: 0.5
             maximum: 0.7
             x-message: "packing fraction nu0 must be in [0.5, 0.7] (at most 3 decimals)"
+  backend_grids:
+    type: object
+    propertyNames:
+      enum: [yade, liggghts, openfoam]
+    x-message: "backend_grids maps a backend of backends (yade, liggghts, openfoam) to its part of the grid, a list of {theta: <deg>, nu0: [<packing fractions>]}"
+    additionalProperties:
+      $ref: "#/properties/grid"
+    description: >
+      The runs of a backend that does not run the whole grid (e.g. a cross-check backend on
+      two beds), each point one of the grid's; a backend not listed runs the whole grid, the
+      reference backend always does. Figures S1/S2 compare the backends on these points.
   theta_main:
     type: number
     default: 26
