@@ -58,6 +58,8 @@ def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None, theta_main: 
     out["mu_star"] = {float(k[len("mu_star_th"):]): pair(k) for k, c in C.items()
                       if k.startswith("mu_star_th") and c["value"] is not None}
     out["ab_theta"] = {th: out["ab"] for th in out["mu_star"]}
+    out["eq13_theta"] = {float(k[len("a_th"):]): (pair(k), pair("nu_star_th" + k[len("a_th"):])) for k, c in C.items()
+                         if k.startswith("a_th") and c["value"] is not None}   # Eq. 13 at each angle alone
     out["theta_r_measured"] = theta_r_deg is not None
     out["notes"] = [f"{k}: {C[k]['note']}" for k in ("a", "ab", "s") if C[k]["value"] is None]
     return out

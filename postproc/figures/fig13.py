@@ -2,8 +2,9 @@
 tan psi+ = a (nu_0 - nu*). tan psi+ = the peak of the filtered tan psi at the start of the
 creep (the early window after the tilt transient: postproc.failure). The fit is the
 report's (postproc.model_constants over the same runs): every dense run of every angle
-(tan psi+ does not depend on theta in the model); runs of the other regimes are drawn
-open, not fitted."""
+(tan psi+ does not depend on theta in the model); with several angles, each angle's own
+fit is drawn dashed (the check of that); runs of the other regimes are drawn open, not
+fitted."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -32,6 +33,13 @@ def make(runs, out_base: str) -> dict:
             ax.plot(g.loc[~ok, "nu_0"], g.loc[~ok, "tan_psi_plus"], "o", mfc="none", color=c)
         rows.append(long_table("a", f"theta={th:g}", g["nu_0"], g["tan_psi_plus"], "nu_0", "tan_psi_plus",
                                fitted=ok, regime=g["regime"].to_numpy(), theta_deg=th))
+        if float(th) in mf["eq13_theta"] and len(ths) > 1:   # this angle's own fit (the model has no theta)
+            (at, _), (nst, _) = mf["eq13_theta"][float(th)]
+            xt = np.linspace(nst, tab["nu_0"].max() + 0.005, 50)
+            ax.plot(xt, model.tan_psi_peak(xt, at, nst), "--", color=c, lw=0.9,
+                    label=rf"{th:g}° alone: $a$ = {at:.2f}, $\nu^*$ = {nst:.3f}")
+            rows.append(long_table("a", f"fit_Eq13_theta={th:g}", xt, model.tan_psi_peak(xt, at, nst), "nu_0",
+                                   "tan_psi_plus", theta_deg=th))
     if (tab["regime"] != "dense").any():
         ax.plot([], [], "o", mfc="none", color="grey", label="other regimes (not fitted)")
     xl = np.linspace(ns, tab["nu_0"].max() + 0.005, 50)

@@ -84,6 +84,22 @@ def test_eq35_prefactor_is_fitted_with_the_eq13_nu_star():
     assert C2["a_eq35"]["value"] is None and "t_c" in C2["a_eq35"]["note"]
 
 
+
+def test_eq13_per_angle_fits_use_that_angle_only():
+    """a_th<theta>, nu_star_th<theta>: each angle's dense runs alone (a fit over every angle,
+    the likely mistake, gives the common slope); an angle with one bed gets none."""
+    ns = 0.58
+    rows = [{"nu_0": n, "theta_deg": th, "regime": "dense", "fails": 0.0, "tan_psi_plus": a * (n - ns)}
+            for th, a in ((24.0, 2.0), (26.0, 4.0)) for n in (0.60, 0.62, 0.63)]
+    rows.append({"nu_0": 0.63, "theta_deg": 28.0, "regime": "dense", "fails": 0.0, "tan_psi_plus": 0.15})
+    rows.append({"nu_0": 0.57, "theta_deg": 24.0, "regime": "loose", "fails": 1.0, "tan_psi_plus": -0.5})
+    C = fit_constants(pd.DataFrame(rows).assign(R_mean=np.nan, eps_zx_trig=np.nan, t_trig=np.nan, t_c=np.nan))
+    assert C["a_th24"]["value"] == pytest.approx(2.0, rel=1e-9) and C["a_th24"]["n"] == 3
+    assert C["a_th26"]["value"] == pytest.approx(4.0, rel=1e-9)
+    assert C["nu_star_th24"]["value"] == pytest.approx(ns, abs=1e-9) == C["nu_star_th26"]["value"]
+    assert "a_th28" not in C and "nu_star_th28" not in C
+    assert 2.3 < C["a"]["value"] < 3.7 and C["a"]["n"] == 7       # the common fit: neither
+
 def run(nu0, theta=26.0, regime="dense", fails=1.0, **kw):
     return {"nu_0": nu0, "theta_deg": theta, "regime": regime, "fails": fails, "t_trig": kw.pop("t_trig", 0.5)} | kw
 

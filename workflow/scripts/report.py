@@ -53,6 +53,19 @@ def pm(c):
     return s + f" (n = {c.get('n', 0)})"
 
 
+PER_ANGLE = (("mu_star_th", "mu*", "mu* at this angle (Eq. 28, common slope a b)"),
+             ("nu_star_th", "nu*", "nu* of Eq. 13 fitted to this angle's dense runs alone"),
+             ("a_th", "a", "a of Eq. 13 fitted to this angle's dense runs alone"))
+
+
+def per_angle(k):
+    """(symbol, meaning) of a per-angle constant <prefix><theta>."""
+    for pre, sym, meaning in PER_ANGLE:
+        if k.startswith(pre):
+            return f"{sym}(theta = {k[len(pre):]} deg)", meaning
+    return k, ""
+
+
 consts = {}
 for p in smk.input.constants:
     d = json.load(open(p))
@@ -66,14 +79,17 @@ L = [f"# Immersed granular avalanches — report, profile `{cfg['profile']}`", "
      f"`results/{cfg['profile']}/`. Backends: {', '.join(cfg['backends'])}; figures from "
      f"`{wfutil.ref_backend(cfg)}`; main angle theta = {cfg.get('theta_main', 26):g} deg.", "",
      "Grid: " + "; ".join(f"theta = {g['theta']:g} deg: nu_0 = {', '.join(wfutil.nu_tag(v) for v in g['nu0'])}"
-                          for g in cfg["grid"]), ""]
+                          for g in cfg["grid"])]
+for b, sub in (cfg.get("backend_grids") or {}).items():
+    L[-1] += f". {b} runs part of it: " + "; ".join(
+        f"theta = {g['theta']:g} deg: nu_0 = {', '.join(wfutil.nu_tag(v) for v in g['nu0'])}" for g in sub)
+L += [""]
 
 L += ["## Fitted constants", "", "| constant | meaning | " + " | ".join(backends) + " |",
       "| --- | --- | " + " | ".join("---" for _ in backends) + " |"]
 keys = [k for k, _, _ in CONSTANTS]
 extra = sorted({k for b in backends for k in consts[b] if k not in keys})
-for k, sym, meaning in CONSTANTS + [(k, k.replace("mu_star_th", "mu*(theta = ") + " deg)",
-                                     "mu* at this angle (Eq. 28, common slope a b)") for k in extra]:
+for k, sym, meaning in CONSTANTS + [(k, *per_angle(k)) for k in extra]:
     L.append(f"| {sym} | {meaning} | " + " | ".join(pm(consts[b].get(k, {})) for b in backends) + " |")
 L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of points used.", ""]
 
