@@ -119,6 +119,12 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
     for key in ("nu_transition", "a", "nu_star", "s", "theta_r_deg", "a_eq35"):
         v, e, n, note = _const(consts, key)
         add(key, _pm(v, e, n, 4) if np.isfinite(v) else f"– ({note})" if note else "–", v, e, n)
+    per = sorted((float(k[len("a_th"):]), k[len("a_th"):]) for k in consts if k.startswith("a_th"))
+    if per:   # Eq. 13 at each angle alone, on the rows of a and nu*
+        for key in ("a", "nu_star"):
+            txt = "; ".join(f"{tag} deg alone: {_pm(*_const(consts, f'{key}_th{tag}')[:3], 4)}" for _, tag in per)
+            row = next(r for r in rows if r["key"] == key)
+            row["comment"] = (f"Each angle's own fit: {txt}. " + row["comment"]).strip()
     a, _, _, _ = _const(consts, "a")
     a35, a35e, _, _ = _const(consts, "a_eq35")
     if np.isfinite(a) and np.isfinite(a35):

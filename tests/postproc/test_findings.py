@@ -99,6 +99,9 @@ def test_eq13_per_angle_fits_use_that_angle_only():
     assert C["nu_star_th24"]["value"] == pytest.approx(ns, abs=1e-9) == C["nu_star_th26"]["value"]
     assert "a_th28" not in C and "nu_star_th28" not in C
     assert 2.3 < C["a"]["value"] < 3.7 and C["a"]["n"] == 7       # the common fit: neither
+    rows = {r["key"]: r for r in findings.table([], C)}
+    assert "24 deg alone: 2 ± " in rows["a"]["comment"] and "26 deg alone: 4 ± " in rows["a"]["comment"]
+    assert "24 deg alone: 0.58 ± " in rows["nu_star"]["comment"] and "28 deg" not in rows["a"]["comment"]
 
 def run(nu0, theta=26.0, regime="dense", fails=1.0, **kw):
     return {"nu_0": nu0, "theta_deg": theta, "regime": regime, "fails": fails, "t_trig": kw.pop("t_trig", 0.5)} | kw
