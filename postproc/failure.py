@@ -55,9 +55,12 @@ A bed *fails* after sample i when it keeps moving to the end of the record: the
 running median of |eps_dot_zx| never falls below ``arrest_ratio`` times the creep
 reference (the median |eps_dot_zx| from t_transient to i), and over the last
 ``filter_s`` of the record it is at least ``flow_ratio`` times that reference. A bed
-that stops (a dilatant slip arrested by the suction it creates, or a creep that dies)
-does not fail and has no trigger. ``fails`` is NaN where less than ``confirm_s`` of
-record follows i (undecided: the run must go on).
+*stops* (a dilatant slip arrested by the suction it creates, or a creep that dies) when
+over the last ``filter_s`` of the record it moves at less than ``arrest_ratio`` times
+the reference: it does not fail and has no trigger. Anything else is undecided (NaN:
+the run must go on): a bed still creeping at the end at a rate between the two (slower
+than its early creep, not at rest), one that stopped and moved again without flowing,
+and where less than ``confirm_s`` of record follows i.
 
 End of dilation, t_fail (step 3, dense beds)
 --------------------------------------------
@@ -180,7 +183,8 @@ def creep_regime(t, eps_zx, eps_zz, nu, p_f0, i0: int, i1: int, rules: Rules = R
 def fails_after(g, gm, i: int, i0: int, w: int, n_confirm: int, rules: Rules = RULES,
                 moving=None) -> float:
     """Step 2: 1.0 if the bed keeps moving from sample i to the end of the record, 0.0 if it
-    stops, NaN if fewer than n_confirm samples follow i. g = |eps_dot_zx|, gm its running
+    is at rest at the end, NaN otherwise (still creeping slowly, or too little record:
+    fewer than n_confirm samples follow i). g = |eps_dot_zx|, gm its running
     median over w samples, i0 the start of the creep window; the reference is the median of
     g over the samples of i0..i that move (``moving``, all when None): a crossing found in
     the noise of a long rest is judged against the creep before the rest, not against the
@@ -196,10 +200,12 @@ def fails_after(g, gm, i: int, i0: int, w: int, n_confirm: int, rules: Rules = R
         return 0.0
     later = gm[min(n - 1, i + 1 + w // 2):]
     later = later[np.isfinite(later)]
-    if len(later) and np.any(later < rules.arrest_ratio * ref):
-        return 0.0
     end = float(np.nanmedian(g[max(i + 1, n - w):]))
-    return float(end >= rules.flow_ratio * ref)
+    if end < rules.arrest_ratio * ref:       # at rest at the end of the record: it stopped
+        return 0.0
+    if len(later) and np.any(later < rules.arrest_ratio * ref):
+        return np.nan                        # stopped, then moved again: not (yet) a failure
+    return 1.0 if end >= rules.flow_ratio * ref else np.nan   # still moving, slower than it crept: undecided
 
 
 def settled(nu_s, i0: int, rules: Rules = RULES) -> dict:

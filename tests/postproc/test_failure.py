@@ -104,6 +104,20 @@ def test_slow_acceleration_is_a_failure():
             assert np.isnan(r["t_trig"]) and np.isnan(r["t_fail"]), r
 
 
+
+def test_a_bed_still_creeping_slowly_at_the_end_is_undecided_not_arrested():
+    """The 0.62 bed at 28 deg: a first slip, then a creep at ~1/3 of the early rate that is
+    still going at the end of the record (never below arrest_ratio, never back to
+    flow_ratio). It has not stopped: undecided (NaN), not 'arrests' (0); the same creep
+    that dies to 1e-4 of the early rate by the end is an arrest."""
+    t = np.arange(0, 0.3, DT)
+    psi = 0.1 * np.exp(-t / 0.1)
+    for late, fails in ((0.3, None), (1e-4, 0.0)):
+        gd = np.where(t < 0.07, 1.0, np.where(t < 0.2, 0.3, late))
+        r = failure.analyse_failure(record(t, gd, psi, K=1000.0), rules=RULES)
+        assert r["regime"] == "dense" and np.isnan(r["t_trig"]), r
+        assert (np.isnan(r["fails"]) if fails is None else r["fails"] == fails), (late, r)
+
 def test_dense_bed_that_arrests_has_no_trigger():
     """synthetic.creep_history(outcome='arrest'): the dilatant slip stops at t_trig; psi
     crosses zero as it stops, but the bed does not fail: fails 0, t_trig NaN."""
