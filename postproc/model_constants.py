@@ -10,7 +10,7 @@ eps_zx_trig (strain at the trigger).
   a, nu_star   Eq. 13, tan psi+ = a (nu_0 - nu*), the dense runs of every angle
                (tan psi+ does not depend on theta in the model)
   a_th<theta>, nu_star_th<theta>   the same fit at each angle alone (angles with dense runs at
-               >= 2 packing fractions): whether the runs bear out the model's angle independence
+               >= 3 packing fractions): whether the runs bear out the model's angle independence
   mu_star_th<theta>, ab   Eq. 28, tan theta/<R> = mu*(theta) + ab (nu_0 - nu*), one fit over
                every angle with one mu* per angle and a common slope ab (fits.fit_R_lines),
                dense runs with <R>
@@ -74,12 +74,10 @@ def _fit(tab, rep, theta_main, theta_r_method):
     # Eq. 13 at each angle alone (the model's tan psi+ has no theta: a check of that)
     for th in sorted(dil["theta_deg"].astype(float).unique()):
         sub = dil[dil["theta_deg"].astype(float) == th]
-        if sub["nu_0"].nunique() >= 2:
+        if sub["nu_0"].nunique() >= 3:      # a line through 2 close points extrapolates nu* anywhere
             f = fits.fit_peak_dilatancy(sub["nu_0"], sub["tan_psi_plus"])
-            ok = f.dof > 0
             for k in ("a", "nu_star"):
-                const(f"{k}_th{th:g}", f[k], f.err(k) if ok else None, len(sub), f"Eq. 13 fit, theta = {th:g} deg only",
-                      "" if ok else "2 points: exact line, no error")
+                const(f"{k}_th{th:g}", f[k], f.err(k), len(sub), f"Eq. 13 fit, theta = {th:g} deg only")
 
     # mu*(theta) per angle and the common slope ab (Eq. 28), needs nu*
     mu = {}

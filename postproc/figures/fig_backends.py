@@ -1,5 +1,6 @@
-"""Fig. S1: backend comparison on the same beds. v_x^cm(t), nu(t) and p_f(z=0, t)
-overlaid for every backend (colour = bed and angle, line style = backend), trigger
+"""Fig. S1: backend comparison on the same beds. v_x^cm(t), nu(t) - nu(0) and p_f(z=0, t)
+overlaid for every backend (nu from its value at t = 0: each backend brings the bed to rest
+under its own law before t = 0, which moves nu by a few 1e-4) (colour = bed and angle, line style = backend), trigger
 times marked; plus a summary per run (panel 'summary' of the CSV): creep-phase means of
 v_x^cm, nu and p_f0 over the creep window (postproc.failure: after the tilt transient, to
 t_trig when the run has one, else to t_fail or the end of the record) and t_trig, with the
@@ -56,12 +57,13 @@ def make(runs, out_base: str) -> dict:
         c, ls = col[(round(r.nu_0, 4), r.theta_deg)], STYLES[backends.index(b) % len(STYLES)]
         lab = rf"{b}, $\nu_0$ = {r.nu_0:.3f}, $\theta$ = {r.theta_deg:g}°"
         s = f"{b}:nu0={r.nu_0:.3f}:th={r.theta_deg:g}"
-        for ax, key, panel, yname in ((axes[0], "vx_cm", "a", "vx_cm_m_s"), (axes[1], "nu", "b", "nu"),
+        for ax, key, panel, yname in ((axes[0], "vx_cm", "a", "vx_cm_m_s"), (axes[1], "nu", "b", "dnu"),
                                       (axes[2], "p_f0", "c", "p_f0_Pa")):
             if key not in ts:
                 continue
-            ax.plot(ts["t"], ts[key], color=c, ls=ls, label=lab)
-            rows.append(long_table(panel, s, ts["t"], ts[key], "t_s", yname))
+            y = ts[key] - ts[key].iloc[0] if key == "nu" else ts[key]   # each backend relaxes its own t = 0
+            ax.plot(ts["t"], y, color=c, ls=ls, label=lab)
+            rows.append(long_table(panel, s, ts["t"], y, "t_s", yname))
             if np.isfinite(trig["t_trig"]):
                 ax.axvline(trig["t_trig"], color=c, ls=ls, lw=0.7)
     cmp = compare(runs)
@@ -69,7 +71,7 @@ def make(runs, out_base: str) -> dict:
         s = f"{row.backend}:nu0={row.nu_0:.3f}:th={row.theta:g}"
         for q in [c for c in cmp.columns if c not in ("backend", "nu_0", "theta")]:
             rows.append(long_table("summary", s, [0.0], [row[q]], "-", q))
-    for ax, yl in zip(axes, (r"$v_x^{cm}$ (m/s)", r"$\nu$ (-)", r"$p_f(z=0)$ (Pa)")):
+    for ax, yl in zip(axes, (r"$v_x^{cm}$ (m/s)", r"$\nu - \nu(t=0)$ (-)", r"$p_f(z=0)$ (Pa)")):
         ax.set_xlabel("t (s)")
         ax.set_ylabel(yl)
         ax.grid(alpha=0.3)

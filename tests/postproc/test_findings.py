@@ -87,18 +87,19 @@ def test_eq35_prefactor_is_fitted_with_the_eq13_nu_star():
 
 def test_eq13_per_angle_fits_use_that_angle_only():
     """a_th<theta>, nu_star_th<theta>: each angle's dense runs alone (a fit over every angle,
-    the likely mistake, gives the common slope); an angle with one bed gets none."""
+    the likely mistake, gives the common slope); an angle with fewer than 3 beds gets none."""
     ns = 0.58
     rows = [{"nu_0": n, "theta_deg": th, "regime": "dense", "fails": 0.0, "tan_psi_plus": a * (n - ns)}
             for th, a in ((24.0, 2.0), (26.0, 4.0)) for n in (0.60, 0.62, 0.63)]
-    rows.append({"nu_0": 0.63, "theta_deg": 28.0, "regime": "dense", "fails": 0.0, "tan_psi_plus": 0.15})
+    rows += [{"nu_0": n, "theta_deg": 28.0, "regime": "dense", "fails": 0.0, "tan_psi_plus": v}
+             for n, v in ((0.62, 0.12), (0.63, 0.15))]      # 2 beds: a line through them says little
     rows.append({"nu_0": 0.57, "theta_deg": 24.0, "regime": "loose", "fails": 1.0, "tan_psi_plus": -0.5})
     C = fit_constants(pd.DataFrame(rows).assign(R_mean=np.nan, eps_zx_trig=np.nan, t_trig=np.nan, t_c=np.nan))
     assert C["a_th24"]["value"] == pytest.approx(2.0, rel=1e-9) and C["a_th24"]["n"] == 3
     assert C["a_th26"]["value"] == pytest.approx(4.0, rel=1e-9)
     assert C["nu_star_th24"]["value"] == pytest.approx(ns, abs=1e-9) == C["nu_star_th26"]["value"]
     assert "a_th28" not in C and "nu_star_th28" not in C
-    assert 2.3 < C["a"]["value"] < 3.7 and C["a"]["n"] == 7       # the common fit: neither
+    assert 2.3 < C["a"]["value"] < 3.7 and C["a"]["n"] == 8       # the common fit: neither
     rows = {r["key"]: r for r in findings.table([], C)}
     assert "24 deg alone: 2 ± " in rows["a"]["comment"] and "26 deg alone: 4 ± " in rows["a"]["comment"]
     assert "24 deg alone: 0.58 ± " in rows["nu_star"]["comment"] and "28 deg" not in rows["a"]["comment"]
