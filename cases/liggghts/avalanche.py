@@ -192,17 +192,18 @@ def relax_ke_stop():
 
 def relax_ke_refuse():
     """Kinetic energy [J] at or above which a relaxation that ran out of steps is refused:
-    rms grain speed 1e-4 m/s. A dense bed keeps a few rattlers moving, so the loop's target
-    is not always reached; YADE's criterion (unbalanced-force ratio < 0.01) hands beds on
-    with rms grain speeds of ~2e-4 m/s, and this floor is below that."""
-    return relax_ke(1e-4)
+    rms grain speed 1e-3 m/s. Rattlers in a dense bed and the slow compaction of a loose one
+    keep the loop from its target; YADE's criterion (unbalanced-force ratio < 0.01) hands
+    the paper's beds on with rms grain speeds of ~2e-4 m/s (0.63) to ~1e-3 m/s (0.57), while
+    a bed thrown apart by stored overlaps moves at 1e-2 m/s and more."""
+    return relax_ke(1e-3)
 
 
 def relax_block(n0):
     """First segment only: the bed brought to rest under this contact law and the buoyant
     weight, untilted, without fluid (as immersed/yadescene.py relax does in YADE): viscous
     damping with a time m_mean / b = 1000 dt until the rms grain speed < 1e-6 m/s
-    (checked every 1000 steps, at most 200000 steps; a bed still above 1e-4 m/s then is
+    (checked every 1000 steps, at most 200000 steps; a bed still above 1e-3 m/s then is
     refused, relax_ke_refuse); then every velocity zeroed and the
     clock reset to step 0 (LIGGGHTS 3.8 has no `set omega`: angular velocities, held by
     the contacts, are not zeroed)."""
@@ -333,7 +334,7 @@ while state["step"] < n_end:
         ke, ke_refuse = state["relax"]["kinetic_energy_J"], relax_ke_refuse()
         if not ke < ke_refuse:   # the loop ran out (200000 steps) with the grains still moving
             die(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
-                f"{ke_refuse:.3g} J (rms grain speed 1e-4 m/s) after {state['relax']['steps']} steps "
+                f"{ke_refuse:.3g} J (rms grain speed 1e-3 m/s) after {state['relax']['steps']} steps "
                 f"at kn = {P['kn']:.3g} N/m")
     state["max_mach"] = max(state["max_mach"], info["max_mach"])
     state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])
