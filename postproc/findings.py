@@ -28,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import paper as paper_mod
+from .model_constants import by_angle
 
 __all__ = ["table", "markdown", "verdict", "STEADY_DRIFT"]
 
@@ -119,10 +120,10 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
     for key in ("nu_transition", "a", "nu_star", "s", "theta_r_deg", "a_eq35"):
         v, e, n, note = _const(consts, key)
         add(key, _pm(v, e, n, 4) if np.isfinite(v) else f"– ({note})" if note else "–", v, e, n)
-    per = sorted((float(k[len("a_th"):]), k[len("a_th"):]) for k in consts if k.startswith("a_th"))
+    per = by_angle(consts, "a")
     if per:   # Eq. 13 at each angle alone, on the rows of a and nu*
         for key in ("a", "nu_star"):
-            txt = "; ".join(f"{tag} deg alone: {_pm(*_const(consts, f'{key}_th{tag}')[:3], 4)}" for _, tag in per)
+            txt = "; ".join(f"{tag} deg alone: {_pm(*_const(consts, f'{key}_th{tag}')[:3], 4)}" for tag in per)
             row = next(r for r in rows if r["key"] == key)
             row["comment"] = (f"Each angle's own fit: {txt}. " + row["comment"]).strip()
     a, _, _, _ = _const(consts, "a")

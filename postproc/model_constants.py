@@ -37,7 +37,15 @@ import pandas as pd
 
 from . import fits
 
-__all__ = ["fit_constants"]
+__all__ = ["fit_constants", "by_angle"]
+
+
+def by_angle(C: dict, name: str) -> dict[str, dict]:
+    """The per-angle constants <name>_th<theta> of C that have a value: {theta tag: constant},
+    in increasing theta (e.g. by_angle(C, "mu_star"), by_angle(C, "a"))."""
+    pre = f"{name}_th"
+    out = {k[len(pre):]: c for k, c in C.items() if k.startswith(pre) and c.get("value") is not None}
+    return dict(sorted(out.items(), key=lambda kv: float(kv[0])))
 
 
 def fit_constants(tab: pd.DataFrame, theta_r_deg=None, theta_main: float | None = None,

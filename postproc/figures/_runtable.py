@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .. import run_summary
-from ..model_constants import fit_constants
+from ..model_constants import by_angle, fit_constants
 from ._common import as_run
 
 COLS = ["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "t_trig", "nu_trig", "eps_zx_trig",
@@ -55,11 +55,10 @@ def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None, theta_main: 
 
     out = {k: pair(k) for k in ("a", "nu_star", "ab", "s", "theta_r_deg", "mu_star_r", "eps_zx_trig_mean", "a_eq35")
            + (("nu_transition",) if theta_main is not None else ())}
-    out["mu_star"] = {float(k[len("mu_star_th"):]): pair(k) for k, c in C.items()
-                      if k.startswith("mu_star_th") and c["value"] is not None}
+    out["mu_star"] = {float(t): pair(f"mu_star_th{t}") for t in by_angle(C, "mu_star")}
     out["ab_theta"] = {th: out["ab"] for th in out["mu_star"]}
-    out["eq13_theta"] = {float(k[len("a_th"):]): (pair(k), pair("nu_star_th" + k[len("a_th"):])) for k, c in C.items()
-                         if k.startswith("a_th") and c["value"] is not None}   # Eq. 13 at each angle alone
+    out["eq13_theta"] = {float(t): (pair(f"a_th{t}"), pair(f"nu_star_th{t}"))   # Eq. 13 at each angle alone
+                         for t in by_angle(C, "a")}
     out["theta_r_measured"] = theta_r_deg is not None
     out["notes"] = [f"{k}: {C[k]['note']}" for k in ("a", "ab", "s") if C[k]["value"] is None]
     return out

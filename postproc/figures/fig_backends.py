@@ -1,8 +1,8 @@
 """Fig. S1: backend comparison on the same beds. v_x^cm(t), nu(t) - nu(0) and p_f(z=0, t)
-overlaid for every backend (nu from its value at t = 0: each backend brings the bed to rest
-under its own law before t = 0, which moves nu by a few 1e-4) (colour = bed and angle, line style = backend), trigger
-times marked; plus a summary per run (panel 'summary' of the CSV): creep-phase means of
-v_x^cm, nu and p_f0 over the creep window (postproc.failure: after the tilt transient, to
+overlaid for every backend (colour = bed and angle, line style = backend), trigger times
+marked; nu from its value at t = 0, since each backend brings the bed to rest under its
+own law before t = 0, which moves nu by a few 1e-4; plus a summary per run (panel
+'summary' of the CSV): creep-phase means of v_x^cm, nu and p_f0 over the creep window (postproc.failure: after the tilt transient, to
 t_trig when the run has one, else to t_fail or the end of the record) and t_trig, with the
 relative difference to the first backend on the same bed."""
 from __future__ import annotations

@@ -74,16 +74,19 @@ backends = list(consts)
 runs = [json.load(open(p)) for p in smk.input.runs]
 figs = [json.load(open(p)) for p in smk.input.figures]
 
+def grid_text(entries):
+    """'theta = 26 deg: nu_0 = 0.57, 0.62; ...' of a list of grid entries."""
+    return "; ".join(f"theta = {g['theta']:g} deg: nu_0 = {', '.join(wfutil.nu_tag(v) for v in g['nu0'])}"
+                     for g in entries)
+
+
 L = [f"# Immersed granular avalanches — report, profile `{cfg['profile']}`", "",
      "Made by the Snakemake workflow (`workflow/README.md`) from the runs under "
      f"`results/{cfg['profile']}/`. Backends: {', '.join(cfg['backends'])}; figures from "
      f"`{wfutil.ref_backend(cfg)}`; main angle theta = {cfg.get('theta_main', 26):g} deg.", "",
-     "Grid: " + "; ".join(f"theta = {g['theta']:g} deg: nu_0 = {', '.join(wfutil.nu_tag(v) for v in g['nu0'])}"
-                          for g in cfg["grid"])]
-for b, sub in (cfg.get("backend_grids") or {}).items():
-    L[-1] += f". {b} runs part of it: " + "; ".join(
-        f"theta = {g['theta']:g} deg: nu_0 = {', '.join(wfutil.nu_tag(v) for v in g['nu0'])}" for g in sub)
-L += [""]
+     "Grid: " + grid_text(cfg["grid"])
+     + "".join(f". {b} runs part of it: {grid_text(sub)}" for b, sub in (cfg.get("backend_grids") or {}).items()),
+     ""]
 
 L += ["## Fitted constants", "", "| constant | meaning | " + " | ".join(backends) + " |",
       "| --- | --- | " + " | ".join("---" for _ in backends) + " |"]
