@@ -2,7 +2,7 @@
 backend) at one sampled time, written in the common bed format (bedio.py), so that a bed as a
 run left it (crept, dilated) can be tilted dry (repose.py) or run again at another angle.
 
-    python3 cases/yade/bed_from_run.py RUN_DIR --out DIR [--stem NAME] [--t T]
+    python3 cases/yade/bed_from_run.py RUN_DIR --out DIR [--stem NAME] [--t T] [--keep-geometry]
 
 RUN_DIR holds grains.parquet and run.json (whose `bed` names the bed the run started from: its
 metadata are kept, with the preparation, and completed by `source_run`). The snapshot is the
@@ -10,6 +10,10 @@ sample nearest to T (default: the last one). x and y are wrapped into the period
 becomes the height of the highest mobile centre above z_base (the bed has dilated) and nu_0
 its packing fraction in the slab z_base .. z_base + H_s (bedio.bed_packing_fraction). Velocities
 are not kept (a bed is at rest by definition: the case scripts relax it before tilting).
+--keep-geometry keeps the original bed's H_s and z_surface instead (nu_0 is then the
+packing fraction in that slab): with --t 0 the bed is the run's relaxed state at t = 0 in
+the run's own fluid domain (the height of the fluid follows H_s), which another backend
+started with --set pre_relax=false continues from the same state (figure S1).
 Writes DIR/NAME.parquet and DIR/NAME.json atomically (NAME default: bed_<run folder>_t<T>).
 """
 from __future__ import annotations
@@ -24,9 +28,9 @@ import numpy as np
 from immersed import bedio
 
 
-def snapshot_bed(grains, bed_meta, t=None, source=None):
+def snapshot_bed(grains, bed_meta, t=None, source=None, keep_geometry=False):
     """(table, meta) of the bed formed by the grains sampled nearest to time t (None: the last
-    sample). Raises ValueError naming the problem (no samples, t outside the sampled range,
+    sample); keep_geometry: H_s and z_surface of bed_meta (else of the snapshot). Raises ValueError naming the problem (no samples, t outside the sampled range,
     a sample with another number of grains than the bed; write_bed's check_bed does the rest)."""
     if len(grains) == 0:
         raise ValueError("grains: no samples")
@@ -47,11 +51,12 @@ def snapshot_bed(grains, bed_meta, t=None, source=None):
     for c, L in (("x", meta["L_x"]), ("y", meta["L_y"])):
         v = np.mod(table[c].to_numpy(), L)
         table[c] = np.where(v >= L, 0.0, v)   # mod can round up to L itself
-    mob = ~table["fixed"].to_numpy(dtype=bool)
-    meta["H_s"] = float(table["z"].to_numpy()[mob].max() - meta["z_base"])
-    meta["z_surface"] = meta["z_base"] + meta["H_s"]
+    if not keep_geometry:
+        mob = ~table["fixed"].to_numpy(dtype=bool)
+        meta["H_s"] = float(table["z"].to_numpy()[mob].max() - meta["z_base"])
+        meta["z_surface"] = meta["z_base"] + meta["H_s"]
     meta["nu_0"] = bedio.bed_packing_fraction(table, meta)
-    meta["source_run"] = {**(source or {}), "t": float(ts)}
+    meta["source_run"] = {**(source or {}), "t": float(ts), "geometry": "kept" if keep_geometry else "snapshot"}
     return table, meta
 
 
@@ -63,6 +68,8 @@ def main(argv=None):
     ap.add_argument("--stem", help="file stem (default bed_<run folder>_t<T>)")
     ap.add_argument("--t", type=float, help="time of the snapshot [s] (default: the last sample)")
     ap.add_argument("--bed", help="the bed the run started from (default: run.json's `bed`)")
+    ap.add_argument("--keep-geometry", action="store_true",
+                    help="keep the bed's H_s and z_surface (a t = 0 state for another backend)")
     a = ap.parse_args(argv)
 
     def die(msg):
@@ -84,7 +91,8 @@ def main(argv=None):
     import pandas as pd
     grains = pd.read_parquet(run / "grains.parquet")
     try:
-        table, meta = snapshot_bed(grains, bed_meta, a.t, {"run": str(run), "bed": str(bed_path)})
+        table, meta = snapshot_bed(grains, bed_meta, a.t, {"run": str(run), "bed": str(bed_path)},
+                                   keep_geometry=a.keep_geometry)
         stem = a.stem or f"bed_{run.name}_t{meta['source_run']['t']:.3f}"
         out = Path(a.out)
         out.mkdir(parents=True, exist_ok=True)

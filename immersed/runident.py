@@ -35,6 +35,9 @@ __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write
            "STATE_FILE", "commit_state", "read_state"]
 
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
+# parameters added to the run profiles after checkpoints were written: an identity without
+# one was written by a version that always did what its value here does
+ADDED_PARAMETERS = {"pre_relax": True}
 CHECKPOINT_MISMATCH = 65      # EX_DATAERR: the checkpoint belongs to another run
 IDENTITY_FILE = "identity.json"
 
@@ -76,7 +79,7 @@ def differences(ckpt: Path, ident: dict) -> list[str]:
             out.append(f"{k}: checkpoint {a}, now {b}")
     po, pn = old.get("parameters", {}), ident["parameters"]
     for k in sorted(set(po) | set(pn)):
-        if po.get(k) != pn.get(k):
+        if po.get(k, ADDED_PARAMETERS.get(k)) != pn.get(k, ADDED_PARAMETERS.get(k)):
             out.append(f"{k}: checkpoint {po.get(k)!r}, now {pn.get(k)!r}")
     return out
 

@@ -9,7 +9,9 @@ fluid_profiles.parquet and, last, run.json.
     ... --resume                          continue from the last checkpoint in DIR
 
 Run inside the runtime (containers/run). Parameters: immersed/profiles/run/<profile>.yaml
-(shared with YADE), overridden by --set key=value.
+(shared with YADE), overridden by --set key=value. --set pre_relax=false starts the bed as
+given, without relax_block (for the same t = 0 state as a YADE run: its t = 0 grains as a
+bed, cases/yade/bed_from_run.py RUN --t 0 --keep-geometry).
 
 How: the bed becomes a LIGGGHTS data file (DIR/work/bed.data: type 1 mobile, type 2 the
 fixed base grains, tag = bed id + 1); the script writes the input script and runs
@@ -127,7 +129,7 @@ if not resume:
 ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
 state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
-         "max_mach": 0.0}
+         "max_mach": 0.0} | ({} if P["pre_relax"] else {"relax": {"steps": 0, "skipped": True}})
 if resume:
     def _check(s):
         if not (isinstance(s.get("step"), int) and s["step"] >= 0):
@@ -206,8 +208,8 @@ def relax_block(n0):
     (checked every 1000 steps, at most 200000 steps; a bed still above 1e-3 m/s then is
     refused, relax_ke_refuse); then every velocity zeroed and the
     clock reset to step 0 (LIGGGHTS 3.8 has no `set omega`: angular velocities, held by
-    the contacts, are not zeroed)."""
-    if n0 != 0:
+    the contacts, are not zeroed). Nothing with pre_relax false (the bed starts as given)."""
+    if n0 != 0 or not P["pre_relax"]:
         return ""
     m_mean = mean_mobile_mass()
     ke_stop = relax_ke_stop()
@@ -426,8 +428,10 @@ run = runjson.make(
                 "lattice": [int(round(meta["L_x"] / dx)), int(round(meta["L_y"] / dx)), nz], "dx": dx,
                 "d_over_dx": d_mean / dx, "z_top_fluid": z_top, "kappa": kappa, "sigma_zz_base": sigma_zz,
                 "max_mach_seen": state["max_mach"],
-                "pre_relaxation": {**state.get("relax", {}), "note": "dry, untilted, buoyant weight, run contact law, "
-                                   "viscous damping (relax_block); then velocities zeroed and t = 0"}},
+                "pre_relaxation": {**state.get("relax", {}), "note": (
+                    "dry, untilted, buoyant weight, run contact law, viscous damping (relax_block); then velocities "
+                    "zeroed and t = 0" if P["pre_relax"] else
+                    "none (pre_relax false): the bed as given is the state at t = 0")}},
     versions={"git_commit": commit, "liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit},
 ) | {
     "wall_time_s": state["wall"] + time_conv,

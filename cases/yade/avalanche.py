@@ -34,7 +34,9 @@ Before t = 0 the bed is relaxed dry and untilted under the run's contact law and
 buoyant weight (yadescene.relax: the preparation used softer contacts; a law more than 10x
 stiffer than the preparation's is reached in x10 stages, each relaxed), then all
 velocities are zeroed and the clock reset; a bed that does not come to rest stops the run
-(exit 2, one line) before anything is written.
+(exit 2, one line) before anything is written. With --set pre_relax=false the bed starts
+as given (it must already be at rest under this law: e.g. another run's t = 0 grains,
+cases/yade/bed_from_run.py --t 0 --keep-geometry).
 """
 import math
 import os
@@ -127,8 +129,12 @@ if resume:
 else:
     yadescene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
     # at rest under the run's contact law and buoyant weight before t = 0 (yadescene.relax)
-    relax_steps, relax_ub, relax_kn = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P, die,
-                                                      kn_from=meta.get("preparation", {}).get("kn"))
+    if P["pre_relax"]:
+        relax_steps, relax_ub, relax_kn = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P, die,
+                                                          kn_from=meta.get("preparation", {}).get("kn"))
+        relax_state = {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}
+    else:
+        relax_state = {"steps": 0, "skipped": True}
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                            interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
@@ -141,7 +147,7 @@ else:
         NewtonIntegrator(damping=0.0, gravity=gvec, label="newton"),
     ]
     O.dt = P["dt_dem"]
-    state = {"parts": 0, "wall": 0.0, "relax": {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}}
+    state = {"parts": 0, "wall": 0.0, "relax": relax_state}
 fluid.threads = int(P["threads"])   # the fluid's OpenMP threads (YADE's DEM: yade -j, default 1)
 try:
     fluid.build() if not resume else None   # all lattice checks (tau, whole dx, ...) before any output
@@ -302,8 +308,10 @@ def run_inputs(status):
         derived={"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
-                    "pre_relaxation": {**state["relax"], "note": "dry, untilted, buoyant weight, run contact law "
-                                       "(immersed/yadescene.py relax); then all velocities zeroed and t = 0"}},
+                    "pre_relaxation": {**state["relax"], "note": (
+                        "dry, untilted, buoyant weight, run contact law (immersed/yadescene.py relax); then all "
+                        "velocities zeroed and t = 0" if not state["relax"].get("skipped") else
+                        "none (pre_relax false): the bed as given is the state at t = 0")}},
         versions={"git_commit": commit, "yade": yade_config.version, "engine": fluid.version})
 
 

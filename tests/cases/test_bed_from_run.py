@@ -102,3 +102,22 @@ def test_cli_bad_input_writes_nothing(tmp_path, case):
     assert p.returncode == 2
     assert msg in p.stderr and p.stderr.startswith("bed_from_run.py: error:")
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_keep_geometry_keeps_the_slab_of_the_bed(tmp_path):
+    """--keep-geometry (a t = 0 state for another backend): H_s and z_surface of the original
+    bed, so that the fluid domain (its height follows H_s) is the run's; nu_0 the packing
+    fraction of the snapshot's grains in that slab (check_bed holds it to its grains). The
+    likely mistake, the snapshot's own H_s, would move H_s here by 1e-5 m (the t = 0 sample
+    is 1e-5 m below the bed's top)."""
+    run, df, meta = fake_run(tmp_path)
+    p = run_cli(str(run), "--out", str(tmp_path / "out"), "--t", "0", "--keep-geometry", "--stem", "b")
+    assert p.returncode == 0, p.stderr
+    t2, m2 = bedio.read_bed(tmp_path / "out" / "b.json")
+    assert m2["H_s"] == meta["H_s"] and m2.get("z_surface") == meta.get("z_surface")
+    assert m2["source_run"]["geometry"] == "kept"
+    mob = ~df["fixed"].to_numpy()
+    vol = sum(bedio.sphere_slab_volume(z, r, meta["z_base"], meta["z_base"] + meta["H_s"])
+              for z, r in zip(df["z"].to_numpy()[mob], df["r"].to_numpy()[mob]))
+    assert m2["nu_0"] == pytest.approx(vol / (meta["L_x"] * meta["L_y"] * meta["H_s"]), rel=1e-12)
+    np.testing.assert_array_equal(t2["z"].to_numpy(), df["z"].to_numpy())

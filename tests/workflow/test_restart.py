@@ -125,3 +125,20 @@ def test_a_checkpoint_of_another_run_is_not_resumed(tmp_path):
                         "--profile", "smoke", "--theta", "26", "--out", str(out)], env=env,
                        capture_output=True, text=True)
     assert p.returncode == 3 and len((out / "calls.txt").read_text().splitlines()) == 1
+
+
+def test_identity_without_a_parameter_added_later_means_its_old_behaviour(tmp_path):
+    """A checkpoint written before pre_relax existed (its identity has no such key) was
+    relaxed: it resumes under pre_relax true, and is another run under pre_relax false."""
+    import pandas as pd
+    from immersed import runident
+    bed = pd.DataFrame({"id": [0], "x": [0.0], "y": [0.0], "z": [1e-3], "r": [5e-4], "fixed": [False]})
+    P = {"eta": 0.0025, "kn": 1e4, "t_end": 1.0}
+    old = runident.identity(bed, {"L_x": 1.0}, P, "yade", "campaign", 26.0)
+    runident.write_identity(tmp_path, old)
+    now = runident.identity(bed, {"L_x": 1.0}, P | {"pre_relax": True}, "yade", "campaign", 26.0)
+    assert runident.differences(tmp_path, now) == []
+    off = runident.identity(bed, {"L_x": 1.0}, P | {"pre_relax": False}, "yade", "campaign", 26.0)
+    assert runident.differences(tmp_path, off) == ["pre_relax: checkpoint None, now False"]
+    assert runident.differences(tmp_path, now | {"parameters": {**now["parameters"], "eta": 0.005}}) == [
+        "eta: checkpoint 0.0025, now 0.005"]

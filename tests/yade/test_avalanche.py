@@ -264,3 +264,25 @@ def test_bed_json_that_is_not_its_grains_refused(bed, tmp_path):
         errs = [l for l in p.stderr.splitlines() if "error:" in l]
         assert p.returncode == 2 and len(errs) == 1 and "does not describe these grains" in errs[0], p.stderr[-1500:]
         assert not out.exists()
+
+
+def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):
+    """--set pre_relax=false: the grains at t = 0 are the bed's, exactly (the same t = 0 state
+    for another backend, figure S1); by default the relaxation has moved them (this lattice
+    bed has 2 % gaps: its top grains settle by ~5 x 0.02 d = 7e-5 m before t = 0)."""
+    from immersed import bedio
+    b, _ = bedio.read_bed(bed)
+    b = b.sort_values("id").reset_index(drop=True)
+    for flag, moved in (("false", False), ("true", True)):
+        out = tmp_path / flag
+        p = run(bed, out, "--set", "t_end=0.001", "--set", f"pre_relax={flag}")
+        assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+        g = pd.read_parquet(out / "grains.parquet")
+        g0 = g[g.t == 0].sort_values("id").reset_index(drop=True)
+        dz = (g0.z - b.z).abs().max()
+        r = json.loads((out / "run.json").read_text())
+        if moved:
+            assert dz > 3e-5 and r["derived"]["pre_relaxation"]["steps"] > 0
+        else:
+            assert dz == 0 and (g0.x == b.x).all() and (g0.y == b.y).all()
+            assert r["derived"]["pre_relaxation"]["skipped"] is True and r["parameters"]["pre_relax"] is False

@@ -22,6 +22,8 @@ H_f_extra_d: 6.0
 collision: TRT
 interpolated: true       # BFL: see paper.yaml (half-way bounce-back: trapped-node instability)
 radius_shift_dx: 0.03    # hydrodynamic radius r + 0.03 dx (see the head of this file)
+pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed
+                         # as given, e.g. another backend's relaxed t = 0 state: cases/README.md)
 rho_f: 1000.0
 eta: 0.0025             # eta/10 (see the head of this file)
 rho_s: 2600.0

@@ -9,6 +9,8 @@ interpolated: true       # linear interpolated bounce-back (BFL) on sphere links
                          # (grains at 4e-4 m/s); with BFL the same run stays at Mach 0.028
 radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.6 % at d/dx 10 for half-way (any
                          # tau) and BFL at tau 0.518; BFL at tau 0.86 needs more (records/paper/checks/permeability)
+pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed
+                         # as given, e.g. another backend's relaxed t = 0 state: cases/README.md)
 rho_f: 1000.0            # [kg/m3]
 eta: 0.025               # [Pa s]
 rho_s: 2600.0            # [kg/m3]
