@@ -150,24 +150,10 @@ def test_no_orphan_when_the_driver_is_killed(bed, tmp_path):  # noqa: F811
     assert not alive, f"liggghts-lbm {child} survived its driver"
 
 
+
 def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):  # noqa: F811
     """--set pre_relax=false: no relax_block, the grains at t = 0 are the bed's (to the dump's
-    12 digits); by default the viscous relaxation has moved them (this lattice bed has 2 %
-    gaps: its top grains settle by ~7e-5 m before t = 0)."""
-    from immersed import bedio
-    b, _ = bedio.read_bed(bed)
-    b = b.sort_values("id").reset_index(drop=True)
-    for flag, moved in (("false", False), ("true", True)):
-        out = tmp_path / flag
-        p = run(bed, out, "--set", "t_end=0.001", "--set", f"pre_relax={flag}")
-        assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
-        assert ("relaxloop" in (out / "work" / "in.seg0").read_text()) == moved
-        g = pd.read_parquet(out / "grains.parquet")
-        g0 = g[g.t == 0].sort_values("id").reset_index(drop=True)
-        dz = (g0.z - b.z).abs().max()
-        r = json.loads((out / "run.json").read_text())
-        if moved:
-            assert dz > 3e-5 and r["derived"]["pre_relaxation"]["steps"] > 0
-        else:
-            np.testing.assert_allclose(g0[["x", "y", "z"]].to_numpy(), b[["x", "y", "z"]].to_numpy(), rtol=1e-11, atol=0)
-            assert r["derived"]["pre_relaxation"]["skipped"] is True and r["parameters"]["pre_relax"] is False
+    12 digits); by default the viscous relaxation moved them (the YADE test's check)."""
+    off, on = _yade_case_test().check_pre_relax(run, bed, tmp_path, rtol=1e-11)
+    assert "relaxloop" not in (off / "work" / "in.seg0").read_text()
+    assert "relaxloop" in (on / "work" / "in.seg0").read_text()

@@ -266,23 +266,34 @@ def test_bed_json_that_is_not_its_grains_refused(bed, tmp_path):
         assert not out.exists()
 
 
-def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):
-    """--set pre_relax=false: the grains at t = 0 are the bed's, exactly (the same t = 0 state
-    for another backend, figure S1); by default the relaxation has moved them (this lattice
-    bed has 2 % gaps: its top grains settle by ~5 x 0.02 d = 7e-5 m before t = 0)."""
+
+def check_pre_relax(run_case, bed, tmp_path, rtol):
+    """Both drivers: with pre_relax false the grains at t = 0 are the bed's (within rtol: the
+    output's digits) and run.json says the relaxation was skipped; by default the relaxation
+    has moved them (this lattice bed has 2 % gaps: its top grains settle by ~5 x 0.02 d =
+    7e-5 m before t = 0). Returns the two output folders (false, true)."""
+    import numpy as np
     from immersed import bedio
     b, _ = bedio.read_bed(bed)
     b = b.sort_values("id").reset_index(drop=True)
-    for flag, moved in (("false", False), ("true", True)):
+    outs = []
+    for flag in ("false", "true"):
         out = tmp_path / flag
-        p = run(bed, out, "--set", "t_end=0.001", "--set", f"pre_relax={flag}")
+        p = run_case(bed, out, "--set", "t_end=0.001", "--set", f"pre_relax={flag}")
         assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
         g = pd.read_parquet(out / "grains.parquet")
         g0 = g[g.t == 0].sort_values("id").reset_index(drop=True)
-        dz = (g0.z - b.z).abs().max()
         r = json.loads((out / "run.json").read_text())
-        if moved:
-            assert dz > 3e-5 and r["derived"]["pre_relaxation"]["steps"] > 0
+        if flag == "true":
+            assert (g0.z - b.z).abs().max() > 3e-5 and r["derived"]["pre_relaxation"]["steps"] > 0
         else:
-            assert dz == 0 and (g0.x == b.x).all() and (g0.y == b.y).all()
+            np.testing.assert_allclose(g0[["x", "y", "z"]].to_numpy(), b[["x", "y", "z"]].to_numpy(), rtol=rtol, atol=0)
             assert r["derived"]["pre_relaxation"]["skipped"] is True and r["parameters"]["pre_relax"] is False
+        outs.append(out)
+    return outs
+
+
+def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):
+    """--set pre_relax=false: the grains at t = 0 are the bed's, exactly (the same t = 0 state
+    for another backend, figure S1); by default the relaxation moved them."""
+    check_pre_relax(run, bed, tmp_path, rtol=0)
