@@ -53,8 +53,10 @@ def window_numbers(ts: pd.DataFrame, T: float) -> dict:
 
 def differing_parameters(a: dict, b: dict) -> dict:
     """{name: (a's value, b's value)} of the run parameters (run.json 'parameters') that
-    differ, NOT_COMPARED left out; a parameter one run lacks reads None."""
-    pa, pb = a.get("parameters", {}), b.get("parameters", {})
+    differ, NOT_COMPARED left out; a parameter one run lacks reads as its value before it
+    existed (immersed.runident.ADDED_PARAMETERS), else None."""
+    from immersed.runident import ADDED_PARAMETERS
+    pa, pb = ({**ADDED_PARAMETERS, **r.get("parameters", {})} for r in (a, b))
     return {k: (pa.get(k), pb.get(k)) for k in sorted(set(pa) | set(pb))
             if k not in NOT_COMPARED and pa.get(k) != pb.get(k)}
 

@@ -51,3 +51,13 @@ def test_bad_pairs_file(tmp_path, capsys):
     f.write_text("- {check: nope, baseline: nope2, what: x}\n")
     assert checks.main([str(f), "--out", str(tmp_path / "out")]) == 2
     assert not (tmp_path / "out.csv").exists()
+
+
+def test_a_parameter_added_later_reads_as_its_old_value():
+    """A record made before pre_relax existed was relaxed (runident.ADDED_PARAMETERS): against
+    a pre_relax false check the pair differs in False vs True, and not at all against true."""
+    from postproc.checks import differing_parameters
+    old = {"parameters": {"kn": 1e4}}
+    assert differing_parameters({"parameters": {"kn": 1e4, "pre_relax": False}}, old) == {"pre_relax": (False, True)}
+    assert differing_parameters({"parameters": {"kn": 1e4, "pre_relax": True}}, old) == {}
+    assert differing_parameters({"parameters": {"kn": 1e4, "x": 1}}, old) == {"x": (1, None)}

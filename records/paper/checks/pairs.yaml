@@ -9,3 +9,6 @@
 - check: nu0.63_th26_eta0.0025_c6_rs0.03_kn1e6
   baseline: ../grid/nu0.63_th26_eta0.0025_c6_rs0.03
   what: contact stiffness (the paper's kn 1e6 N/m vs 1e4 N/m)
+- check: nu0.63_th26_eta0.0025_c6_rs0.03_notanhist
+  baseline: ../grid/nu0.63_th26_eta0.0025_c6_rs0.03
+  what: tangential contact history at t = 0 (none, as LIGGGHTS starts for S1, the run's own t = 0 bed with pre_relax false, vs the relaxation's)
