@@ -4,7 +4,12 @@ marked; nu from its value at t = 0, since each backend brings the bed to rest un
 own law before t = 0, which moves nu by a few 1e-4; plus a summary per run (panel
 'summary' of the CSV): creep-phase means of v_x^cm, nu and p_f0 over the creep window (postproc.failure: after the tilt transient, to
 t_trig when the run has one, else to t_fail or the end of the record) and t_trig, with the
-relative difference to the first backend on the same bed."""
+relative difference to the first backend on the same bed.
+
+"The same bed" is the same angle and a nu_0 within SAME_BED_NU of the first backend's run:
+a run started from another run's relaxed t = 0 grains (bed_from_run --keep-geometry,
+pre_relax false) records the packing fraction of that state, which the relaxation has moved
+by up to ~1e-3 from the prepared bed's (the grid's beds are >= 5e-3 apart)."""
 from __future__ import annotations
 
 import matplotlib.pyplot as plt
@@ -15,6 +20,19 @@ from ..run_summary import creep_mask
 from ._common import analyse, as_run, colours, long_table, save
 
 STYLES = ["-", "--", ":", "-."]
+SAME_BED_NU = 2e-3
+
+
+def bed_keys(runs) -> list[tuple[float, float]]:
+    """(nu_0, theta) of the first backend's run on the same bed, for every run (its own for
+    that backend's runs and for a run no such run is within SAME_BED_NU of)."""
+    backends = list(dict.fromkeys(r.meta.get("backend", "?") for r in runs))
+    ref = [(r.nu_0, r.theta_deg) for r in runs if r.meta.get("backend", "?") == backends[0]] if runs else []
+    keys = []
+    for r in runs:
+        near = [k for k in ref if k[1] == r.theta_deg and abs(k[0] - r.nu_0) <= SAME_BED_NU]
+        keys.append(min(near, key=lambda k: abs(k[0] - r.nu_0)) if near else (r.nu_0, r.theta_deg))
+    return keys
 
 
 def summary(run) -> dict[str, float]:
@@ -31,15 +49,16 @@ def compare(runs) -> pd.DataFrame:
     """One row per run: backend, nu_0, theta, summary(), and rel_<q> = relative difference
     to the first backend's run on the same bed and angle (NaN for that run itself)."""
     rows = []
-    for r in runs:
-        rows.append({"backend": r.meta.get("backend", "?"), "nu_0": r.nu_0, "theta": r.theta_deg, **summary(r)})
+    for r, key in zip(runs, bed_keys(runs)):
+        rows.append({"backend": r.meta.get("backend", "?"), "nu_0": r.nu_0, "theta": r.theta_deg, "bed_nu_0": key[0],
+                     **summary(r)})
     df = pd.DataFrame(rows)
     if df.empty:
         return df
     order = list(dict.fromkeys(df.backend))
     for q in ("t_trig", "vx_cm_creep", "nu_creep", "p_f0_creep"):
-        ref = df[df.backend == order[0]].set_index(["nu_0", "theta"])[q]
-        base = [ref.get((n, t), np.nan) if b != order[0] else np.nan for b, n, t in zip(df.backend, df.nu_0, df.theta)]
+        ref = df[df.backend == order[0]].set_index(["bed_nu_0", "theta"])[q]
+        base = [ref.get((n, t), np.nan) if b != order[0] else np.nan for b, n, t in zip(df.backend, df.bed_nu_0, df.theta)]
         df["rel_" + q] = (df[q] - np.array(base, float)) / np.abs(np.array(base, float))
     return df
 
@@ -47,14 +66,15 @@ def compare(runs) -> pd.DataFrame:
 def make(runs, out_base: str) -> dict:
     runs = [as_run(r) for r in runs]
     backends = list(dict.fromkeys(r.meta.get("backend", "?") for r in runs))
-    beds = sorted({(round(r.nu_0, 4), r.theta_deg) for r in runs})
+    keys = dict(zip(map(id, runs), bed_keys(runs)))
+    beds = sorted(set(keys.values()))
     col = dict(zip(beds, colours(len(beds))))
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
     rows = []
-    for r in sorted(runs, key=lambda r: (r.nu_0, backends.index(r.meta.get("backend", "?")))):
+    for r in sorted(runs, key=lambda r: (keys[id(r)], backends.index(r.meta.get("backend", "?")))):
         b = r.meta.get("backend", "?")
         ts, trig = analyse(r)
-        c, ls = col[(round(r.nu_0, 4), r.theta_deg)], STYLES[backends.index(b) % len(STYLES)]
+        c, ls = col[keys[id(r)]], STYLES[backends.index(b) % len(STYLES)]
         lab = rf"{b}, $\nu_0$ = {r.nu_0:.3f}, $\theta$ = {r.theta_deg:g}°"
         s = f"{b}:nu0={r.nu_0:.3f}:th={r.theta_deg:g}"
         for ax, key, panel, yname in ((axes[0], "vx_cm", "a", "vx_cm_m_s"), (axes[1], "nu", "b", "dnu"),
@@ -69,7 +89,7 @@ def make(runs, out_base: str) -> dict:
     cmp = compare(runs)
     for _, row in cmp.iterrows():
         s = f"{row.backend}:nu0={row.nu_0:.3f}:th={row.theta:g}"
-        for q in [c for c in cmp.columns if c not in ("backend", "nu_0", "theta")]:
+        for q in [c for c in cmp.columns if c not in ("backend", "nu_0", "theta", "bed_nu_0")]:
             rows.append(long_table("summary", s, [0.0], [row[q]], "-", q))
     for ax, yl in zip(axes, (r"$v_x^{cm}$ (m/s)", r"$\nu - \nu(t=0)$ (-)", r"$p_f(z=0)$ (Pa)")):
         ax.set_xlabel("t (s)")

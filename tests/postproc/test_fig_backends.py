@@ -12,12 +12,12 @@ from postproc import schema, synthetic
 from postproc.figures import FIGURES, fig_backends
 
 
-def _runs(base, backend_b_factor=1.0):
+def _runs(base, backend_b_factor=1.0, backend_b_nu_shift=0.0):
     out = []
-    for backend, f in (("yade", 1.0), ("liggghts", backend_b_factor)):
+    for backend, f, dn in (("yade", 1.0, 0.0), ("liggghts", backend_b_factor, backend_b_nu_shift)):
         for k, nu0 in enumerate((0.57, 0.62)):
             folder = base / backend / f"nu{nu0}_th26"
-            meta = synthetic.base_meta(nu_0=nu0, theta_deg=26.0)
+            meta = synthetic.base_meta(nu_0=nu0 + dn, theta_deg=26.0)
 
             def hist(t, nu0=nu0, f=f):
                 gd, ezz, tpsi, tt = synthetic.creep_history(t, nu0)
@@ -54,3 +54,18 @@ def test_faster_creep_is_reported(tmp_path):
     lig = cmp[cmp.backend == "liggghts"].set_index("nu_0")
     # the loose bed (no trigger) is averaged over the whole run: v_x^cm scales with the rate
     assert lig.loc[0.57, "rel_vx_cm_creep"] == pytest.approx(0.10, abs=0.01)
+
+
+def test_same_bed_from_a_relaxed_state_pairs_another_bed_does_not(tmp_path):
+    """A run started from the reference run's relaxed t = 0 grains records that state's nu_0
+    (moved by ~1e-3): it is still the same bed (one colour, relative differences computed);
+    a bed 5e-3 away (the next grid point is 1e-2 away) is another bed (NaN, own colour)."""
+    cmp = fig_backends.compare(_runs(tmp_path / "a", backend_b_nu_shift=1e-3))
+    lig = cmp[cmp.backend == "liggghts"]
+    # the same creep history on a bed 1e-3 denser: differences of a few 1e-3 (the slabs hold more solid)
+    assert (lig["rel_vx_cm_creep"].abs() < 0.01).all() and np.allclose(lig["bed_nu_0"], [0.57, 0.62])
+    runs = _runs(tmp_path / "b", backend_b_nu_shift=5e-3)
+    lig = fig_backends.compare(runs).query("backend == 'liggghts'")
+    assert lig["rel_vx_cm_creep"].isna().all()
+    tab = pd.read_csv(fig_backends.make(runs, str(tmp_path / "figS1"))["csv"])
+    assert tab[tab.panel == "a"].series.nunique() == 4
