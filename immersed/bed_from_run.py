@@ -30,8 +30,9 @@ from immersed import bedio
 
 def snapshot_bed(grains, bed_meta, t=None, source=None, keep_geometry=False):
     """(table, meta) of the bed formed by the grains sampled nearest to time t (None: the last
-    sample); keep_geometry: H_s and z_surface of bed_meta (else of the snapshot). Raises ValueError naming the problem (no samples, t outside the sampled range,
-    a sample with another number of grains than the bed; write_bed's check_bed does the rest)."""
+    sample); keep_geometry: H_s and z_surface of bed_meta (else of the snapshot). Raises
+    ValueError naming the problem (no samples, t outside the sampled range, a sample with
+    another number of grains than the bed; write_bed's check_bed does the rest)."""
     if len(grains) == 0:
         raise ValueError("grains: no samples")
     times = np.unique(grains["t"].to_numpy())

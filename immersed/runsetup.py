@@ -8,6 +8,10 @@ import numpy as np
 from immersed import bedio
 
 
+# run.json derived.pre_relaxation of a run started with pre_relax false (every backend)
+NO_PRE_RELAX = {"steps": 0, "skipped": True, "note": "none (pre_relax false): the bed as given is the state at t = 0"}
+
+
 def read_bed_checked(path, die):
     """(grains, meta) of a bed file that exists, reads in the common bed format
     (bedio.read_bed) and has 0 < nu_0 <= 0.7405; otherwise one line through `die`."""

@@ -129,7 +129,7 @@ if not resume:
 ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
 state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
-         "max_mach": 0.0} | ({} if P["pre_relax"] else {"relax": {"steps": 0, "skipped": True}})
+         "max_mach": 0.0} | ({} if P["pre_relax"] else {"relax": dict(runsetup.NO_PRE_RELAX)})
 if resume:
     def _check(s):
         if not (isinstance(s.get("step"), int) and s["step"] >= 0):
@@ -428,10 +428,8 @@ run = runjson.make(
                 "lattice": [int(round(meta["L_x"] / dx)), int(round(meta["L_y"] / dx)), nz], "dx": dx,
                 "d_over_dx": d_mean / dx, "z_top_fluid": z_top, "kappa": kappa, "sigma_zz_base": sigma_zz,
                 "max_mach_seen": state["max_mach"],
-                "pre_relaxation": {**state.get("relax", {}), "note": (
-                    "dry, untilted, buoyant weight, run contact law, viscous damping (relax_block); then velocities "
-                    "zeroed and t = 0" if P["pre_relax"] else
-                    "none (pre_relax false): the bed as given is the state at t = 0")}},
+                "pre_relaxation": {"note": "dry, untilted, buoyant weight, run contact law, viscous damping "
+                                   "(relax_block); then velocities zeroed and t = 0", **state.get("relax", {})}},
     versions={"git_commit": commit, "liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit},
 ) | {
     "wall_time_s": state["wall"] + time_conv,

@@ -134,7 +134,7 @@ else:
                                                           kn_from=meta.get("preparation", {}).get("kn"))
         relax_state = {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}
     else:
-        relax_state = {"steps": 0, "skipped": True}
+        relax_state = dict(runsetup.NO_PRE_RELAX)
     fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                            rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                            interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
@@ -308,10 +308,8 @@ def run_inputs(status):
         derived={"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
-                    "pre_relaxation": {**state["relax"], "note": (
-                        "dry, untilted, buoyant weight, run contact law (immersed/yadescene.py relax); then all "
-                        "velocities zeroed and t = 0" if not state["relax"].get("skipped") else
-                        "none (pre_relax false): the bed as given is the state at t = 0")}},
+                    "pre_relaxation": {"note": "dry, untilted, buoyant weight, run contact law (immersed/"
+                                       "yadescene.py relax); then all velocities zeroed and t = 0", **state["relax"]}},
         versions={"git_commit": commit, "yade": yade_config.version, "engine": fluid.version})
 
 
