@@ -16,13 +16,21 @@ Windows
   c_s = (dx / dt_LBM) / sqrt(3) from run.json's ``derived`` block, at least
   ``transient_min_s``; ``transient_s`` when given; ``transient_default_s`` for a record
   without those numbers.
-* **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime.
+* **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime and
+  gives tan psi+ (below).
 * **Creep window** ``[t_transient, t_creep_end]`` with t_creep_end = t_trig (else t_fail)
   for a bed that fails, the end of the record otherwise: the creep averages (<R>,
-  Figs. 11, 12, 15, 16) use it, and the peak dilatancy tan psi+ is the largest filtered
-  tan psi over its moving samples (the peak of the creep, before the trigger: not over
-  the record, whose post-failure noise and rests must not set it). For loose, neutral
-  and resting beds tan psi+ is taken over the early window.
+  Figs. 11, 12, 15, 16) use it.
+* **Peak dilatancy** tan psi+ is the largest filtered tan psi over the moving samples of
+  the early creep window, for every regime: the dilatancy of the first slip after the
+  tilt, while nu is still nu_0 (the argument of Eq. 13). Not the peak over the whole
+  creep: a bed that creeps by stick-slip re-slips many times, each re-slip starts from
+  rates close to rest where the ratio is noisy, and the maximum over a record then grows
+  with the record's length (and it belongs to a bed that has already dilated below nu_0).
+
+Every sample of the tilt transient is left out before filtering, so that no filtered
+value of the creep windows contains one (a running median centred at t_transient would
+otherwise reach back into it).
 
 Filtering
 ---------
@@ -54,7 +62,13 @@ Failure (step 2)
 A bed *fails* after sample i when it keeps moving to the end of the record: the
 running median of |eps_dot_zx| never falls below ``arrest_ratio`` times the creep
 reference (the median |eps_dot_zx| from t_transient to i), and over the last
-``filter_s`` of the record it is at least ``flow_ratio`` times that reference. A bed
+``filter_s`` of the record it is at least ``flow_ratio`` times that reference. A dense
+bed must moreover accelerate after its candidate trigger or t_fail: the running median
+reaches at least ``accel_ratio`` times the reference after i. The paper's failure is
+the start of an avalanche, a flow that accelerates out of the creep; a bed that goes on
+creeping after psi = 0 at about the rate it crept (or slower) has not failed (yet): it
+is undecided and the run must go on. Loose and neutral beds, which flow from the
+start, are judged from the end of the early window without this condition. A bed
 *stops* (a dilatant slip arrested by the suction it creates, or a creep that dies) when
 over the last ``filter_s`` of the record it moves at less than ``arrest_ratio`` times
 the reference: it does not fail and has no trigger. Anything else is undecided (NaN:
@@ -114,6 +128,7 @@ class Rules:
     rest_ratio: float = 0.01              # moving: |eps_dot_zx| >= rest_ratio x early median
     arrest_ratio: float = 0.1             # stopped: running median < arrest_ratio x creep median
     flow_ratio: float = 0.5               # flowing at the end: >= flow_ratio x creep median
+    accel_ratio: float = 2.0              # a dense bed's failure: reaches accel_ratio x creep median
     settle_frac: float = 0.15             # delta = settle_frac x total dilation ...
     nu_noise: float = 3e-4                # ... at least this
     confirm_s: float = 0.05               # record needed after a decision point
@@ -181,14 +196,15 @@ def creep_regime(t, eps_zx, eps_zz, nu, p_f0, i0: int, i1: int, rules: Rules = R
 
 
 def fails_after(g, gm, i: int, i0: int, w: int, n_confirm: int, rules: Rules = RULES,
-                moving=None) -> float:
+                moving=None, accelerates: bool = False) -> float:
     """Step 2: 1.0 if the bed keeps moving from sample i to the end of the record, 0.0 if it
     is at rest at the end, NaN otherwise (still creeping slowly, or too little record:
     fewer than n_confirm samples follow i). g = |eps_dot_zx|, gm its running
     median over w samples, i0 the start of the creep window; the reference is the median of
     g over the samples of i0..i that move (``moving``, all when None): a crossing found in
     the noise of a long rest is judged against the creep before the rest, not against the
-    rest itself."""
+    rest itself. With ``accelerates`` (a dense bed's candidate trigger) a bed that keeps
+    moving fails only if gm reaches ``accel_ratio`` times the reference after i; else NaN."""
     n = len(g)
     if n - 1 - i < n_confirm:
         return np.nan
@@ -205,7 +221,11 @@ def fails_after(g, gm, i: int, i0: int, w: int, n_confirm: int, rules: Rules = R
         return 0.0
     if len(later) and np.any(later < rules.arrest_ratio * ref):
         return np.nan                        # stopped, then moved again: not (yet) a failure
-    return 1.0 if end >= rules.flow_ratio * ref else np.nan   # still moving, slower than it crept: undecided
+    if end < rules.flow_ratio * ref:
+        return np.nan                        # still moving, slower than it crept: undecided
+    if accelerates and not (len(later) and np.nanmax(later) >= rules.accel_ratio * ref):
+        return np.nan                        # creeping on after psi = 0, not accelerating: undecided
+    return 1.0
 
 
 def settled(nu_s, i0: int, rules: Rules = RULES) -> dict:
@@ -270,11 +290,11 @@ def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
     gm = running_median(g, w)
     g_early = float(np.nanmedian(g[i0: i1 + 1]))
     moving = g >= rules.rest_ratio * g_early if g_early > 0 else np.zeros(n, bool)
-    f = running_median(np.where(moving, np.asarray(ts["tan_psi"], float), np.nan), w)
+    after_transient = np.arange(n) >= i0
+    f = running_median(np.where(moving & after_transient, np.asarray(ts["tan_psi"], float), np.nan), w)
     nu_s = running_median(nu, w)
     out = _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules)
-    i_end = _index_at(t, out["t_creep_end"]) if out["regime"] == "dense" else i1
-    fe = f[i0: i_end + 1]
+    fe = f[i0: i1 + 1]        # tan psi+: the early window, for every regime
     if np.any(np.isfinite(fe)):
         out["tan_psi_plus"] = float(np.nanmax(fe))
     return out
@@ -299,7 +319,7 @@ def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, 
         return out
 
     def accepted(a):      # settled there, and failing after it
-        return st["ok"][a] and fails_after(g, gm, a, i0, w, n_conf, rules, moving) == 1.0
+        return st["ok"][a] and fails_after(g, gm, a, i0, w, n_conf, rules, moving, accelerates=True) == 1.0
 
     if pf is not None:    # step 3
         for a, b, frac in _upward(running_median(pf, w), i_on):

@@ -56,12 +56,15 @@ def make_bed(meta: dict, seed=0) -> pd.DataFrame:
 
 
 def creep_history(t, nu_0, nu_star=0.585, a=2.0, t_trig0=0.35, gdot_creep=1.0,
-                  gdot_growth=40.0, outcome="fail", psi_noise=0.0, brief_dilation=0.0, seed=0):
+                  gdot_growth=40.0, outcome="fail", psi_noise=0.0, brief_dilation=0.0, seed=0,
+                  t_peak=0.03):
     """Prescribed strain-rate history (1/s) of a bed.
 
-    Dense (nu_0 > nu*): creep at gamma_dot = gdot_creep with tan psi = tan psi+ sin(pi t /
-    t_trig), tan psi+ = a (nu_0 - nu*) (Eq. 13) and t_trig = t_trig0 (nu_0 - nu*) / 0.03;
-    tan psi crosses 0 at t_trig, dips below 0 and relaxes to 0. ``outcome`` 'fail': the
+    Dense (nu_0 > nu*): creep at gamma_dot = gdot_creep with a dilatancy that rises to its
+    peak tan psi+ = a (nu_0 - nu*) (Eq. 13) at t_pk = min(t_peak, t_trig / 2) (a quarter
+    sine: the first slip after the tilt, as in the paper-size runs, whose peak comes at
+    14-38 ms) and then declines as a quarter cosine to 0 at t_trig = t_trig0 (nu_0 - nu*) /
+    0.03; tan psi crosses 0 there, dips below 0 and relaxes to 0. ``outcome`` 'fail': the
     flow then accelerates (gamma_dot grows by gdot_growth per s); 'arrest': the slip stops
     (gamma_dot decays with a 10 ms time constant to 1e-5 of the creep rate).
     Loose (nu_0 <= nu*): immediate flow (gamma_dot grows from gdot_creep) with contractancy
@@ -78,8 +81,12 @@ def creep_history(t, nu_0, nu_star=0.585, a=2.0, t_trig0=0.35, gdot_creep=1.0,
         tt = t_trig0 * (nu_0 - nu_star) / 0.03
         tp = a * (nu_0 - nu_star)
         t1 = 1.2 * tt      # tan psi crosses 0 at tt with a finite slope, dips, relaxes
-        tan_psi = np.where(t < t1, tp * np.sin(np.pi * t / tt),
-                           tp * np.sin(np.pi * t1 / tt) * np.exp(-(t - t1) / 0.03))
+        t_pk = min(t_peak, 0.5 * tt)
+
+        def shape(x):
+            return np.where(x < t_pk, np.sin(0.5 * np.pi * x / t_pk),
+                            np.cos(0.5 * np.pi * (x - t_pk) / (tt - t_pk)))
+        tan_psi = tp * np.where(t < t1, shape(t), shape(t1) * np.exp(-(t - t1) / 0.03))
         if outcome == "fail":
             gd = np.where(t < tt, gdot_creep, gdot_creep + gdot_growth * (t - tt))
         else:

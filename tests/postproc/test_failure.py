@@ -86,23 +86,48 @@ def test_slip_arrest_slip_then_failure():
         assert 0.59 < r["t_fail"] < 0.61, r
 
 
-def test_slow_acceleration_is_a_failure():
-    """After the dilation ends (0.4 s) the shear rate grows only by 5 % per 0.1 s: still a
-    failure (no stop, ends faster than it crept), not undecided or an arrest; a shear rate
-    that decays to 1e-3 of the creep rate instead is an arrest with no trigger."""
+def test_a_failure_accelerates_out_of_the_creep():
+    """After the dilation ends (0.4 s) the shear rate grows to 4x the creep rate by 1 s
+    (1 + 5 (t - 0.4)): a failure at 0.4 s. Growing by 5 % per 0.1 s instead (1.3x at the end),
+    or creeping on at 0.7x the creep rate (the 0.60 bed at 24 deg: psi = 0, then a steady
+    creep with no suction), it has not accelerated out of the creep: undecided (NaN, no
+    trigger), not a failure; decaying to 1e-3 of the creep rate it is an arrest."""
     t = np.arange(0, 1.0, DT)
-    rng = np.random.default_rng(7)
     psi = 0.1 * np.sin(np.pi * t / 0.4) * (t < 0.48)
-    for gd_after, fails in ((lambda s: 1.0 + 0.5 * s, 1.0), (lambda s: 1e-3 + np.exp(-s / 0.01), 0.0)):
+    cases = ((lambda s: 1.0 + 5.0 * s, 1.0), (lambda s: 1.0 + 0.5 * s, None),
+             (lambda s: 0.7 + 0.0 * s, None), (lambda s: 1e-3 + np.exp(-s / 0.01), 0.0))
+    for gd_after, fails in cases:
         gd = np.where(t < 0.4, 1.0, gd_after(t - 0.4))
         ts = record(t, gd, psi, K=1000.0, pf_noise=0.5, psi_noise=0.01)
         r = failure.analyse_failure(ts, rules=RULES)
-        assert r["regime"] == "dense" and r["fails"] == fails, r
+        assert r["regime"] == "dense", r
+        assert (np.isnan(r["fails"]) if fails is None else r["fails"] == fails), (gd_after(0.6), r)
         if fails:
             assert abs(r["t_trig"] - 0.4) < 0.006 and abs(r["t_fail"] - 0.4) < 0.006, r
         else:
             assert np.isnan(r["t_trig"]) and np.isnan(r["t_fail"]), r
 
+
+def test_peak_dilatancy_is_the_first_slip_not_a_late_reslip_nor_the_transient():
+    """tan psi+ is the peak of the first slip (early window), for a dense bed whose tilt
+    transient (0-20 ms) reads tan psi = 1 at full shear rate, which then rests for 10 ms (its
+    samples do not 'move', so a running median centred on the first samples after the
+    transient would be made of transient samples only), slips with a peak tan psi of 0.1,
+    rests, and re-slips at 0.25-0.35 s with tan psi 0.25 (the late re-slips of a stick-slip
+    creep). Expected 0.1 (within the 1 % of the sampled sine's peak); the old windows gave
+    0.25 (whole creep) or 1 (a filter reaching into the transient)."""
+    t = np.arange(0, 0.5, DT)
+    slip = (t >= 0.03) & (t < 0.09)
+    reslip = (t >= 0.25) & (t < 0.35)
+    gd = np.where(t < 0.02, 1.0, np.where(slip | reslip, 1.0, 1e-5))
+    psi = np.where(t < 0.02, 1.0, np.where(slip, 0.1 * np.sin(np.pi * (t - 0.03) / 0.06),
+                                            np.where(reslip, 0.25, 0.0)))
+    ts = record(t, gd, psi, K=1000.0)
+    r = failure.analyse_failure(ts, rules=RULES)
+    assert r["regime"] == "dense", r
+    assert r["tan_psi_plus"] == pytest.approx(0.1, rel=0.01), r
+    f_all = ob.running_median(np.where(gd >= 0.01 * np.median(gd[20:71]), ts["tan_psi"], np.nan), 9)
+    assert np.nanmax(f_all[20:71]) > 0.9 and np.nanmax(f_all[20:]) > 0.24    # what the old windows gave
 
 
 def test_a_bed_still_creeping_slowly_at_the_end_is_undecided_not_arrested():

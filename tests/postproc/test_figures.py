@@ -125,7 +125,7 @@ def test_fig18_fig19(runs, tmp_path):
 # ---------------------------------------------------------------- theta x nu_0 grid
 # synthetic.make_grid: dense beds creep at the shear rate that makes <R> follow Eq. 42
 # with synthetic.EQ42_TRUTH (s = 0.5, theta_r = 20 deg, mu*(theta_r) = tan 20, ab = 0.5,
-# nu* = 0.585); tan psi(t) = a (nu_0 - nu*) sin(pi t / t_trig), a = 2 (creep_history).
+# nu* = 0.585); tan psi(t) peaks at a (nu_0 - nu*) at 30 ms, a = 2 (creep_history).
 THETAS = [24.0, 26.0, 28.0]
 GRID_NU0 = [0.57, 0.60, 0.615, 0.63]
 TRUTH = synthetic.EQ42_TRUTH
@@ -234,11 +234,13 @@ def test_fig11_fig12_creep_profiles(grid, tmp_path):
         gd, _, _, _ = _truth_history(0.63, th, [0.1])
         a = t11[(t11.panel == "a") & (t11.series == f"theta={th:g}") & (t11.x > 5 * d) & (t11.x < 20 * d)]
         np.testing.assert_allclose(a["y"], gd[0] * a["x"], rtol=0.1)   # creep <v_x> = gamma_dot z (+ post-trigger samples)
-        # <tan psi> = mean of a (nu0 - nu*) sin(pi t / t_trig) over the creep window [t0, t_trig]
-        # (t0 = 0.02 s, the tilt transient): a (nu0 - nu*) (1 + cos(pi t0 / t_trig)) t_trig / (pi (t_trig - t0))
+        # <tan psi> = mean over the creep window [t0, t_trig] (t0 = 0.02 s, the tilt transient) of
+        # creep_history's a (nu0 - nu*) sin(pi t / (2 t_pk)) to t_pk = 0.03 s, then
+        # a (nu0 - nu*) cos(pi (t - t_pk) / (2 (t_trig - t_pk))):
+        # a (nu0 - nu*) 2 (t_pk cos(pi t0 / (2 t_pk)) + t_trig - t_pk) / (pi (t_trig - t0))
         bed = t12[t12.series == f"theta={th:g}:bed"]["y"].iloc[0]
-        tt, t0 = _tt(0.63), 0.02
-        want = 2.0 * (0.63 - 0.585) * (1 + np.cos(np.pi * t0 / tt)) * tt / (np.pi * (tt - t0))
+        tt, t0, tpk = _tt(0.63), 0.02, 0.03
+        want = 2.0 * (0.63 - 0.585) * 2 * (tpk * np.cos(np.pi * t0 / (2 * tpk)) + tt - tpk) / (np.pi * (tt - t0))
         assert bed == pytest.approx(want, rel=0.05)
         # Eq. 23 line equals the hand-computed formula at one height
         m = t12[t12.series == f"theta={th:g}:Eq23"]
@@ -246,10 +248,14 @@ def test_fig11_fig12_creep_profiles(grid, tmp_path):
         want = (150 * r.eta_Pa_s * r.nu_creep ** 2 * (r.H_s_m ** 2 - r.x ** 2) * r.eps_dot_zz_creep_1_s
                 / (2 * r.d_m ** 2 * (1 - r.nu_creep) ** 3))
         assert r.y == pytest.approx(want, rel=1e-12)
-        # and the creep-averaged measured pressure follows it (within 10 % of p_f(0))
+        # and the creep-averaged measured pressure follows it within 15 % of p_f(0): the line
+        # takes the measured creep-mean eps_dot_zz, which the top slice (grains ~2 d below
+        # H_s) sees ~8 % short of the imposed one (test_fig08_trigger_table_and_model_lines), and the
+        # creep window starts on the 10 ms rise of tan psi sampled every 4 ms (a few % more);
+        # the pressure imposed is the exact Eq. 23 (measured / line = 1.10-1.14 at every height)
         data = t12[(t12.panel == "a") & (t12.series == f"theta={th:g}")]
         model_at = np.interp(data["x"], m["x"], m["y"])
-        assert np.max(np.abs(data["y"] - model_at)) < 0.1 * abs(m["y"].iloc[0])
+        assert np.max(np.abs(data["y"] - model_at)) < 0.15 * abs(m["y"].iloc[0])
         assert m["y"].iloc[0] < 0
 
 
@@ -336,9 +342,9 @@ def test_fig03_snapshot(runs, tmp_path):
     tab = _check_files(fig03.make([run], str(tmp_path / "fig03"), max_contacts=400))
     t0 = tab["t"].iloc[0]
     assert (tab["t"] == t0).all()
-    # default time: strongest base suction of the creep, tan psi+ sin(pi t/t_trig) x const
-    # shear rate peaks at t_trig/2 (contacts sampled every 10 ms)
-    assert t0 == pytest.approx(0.5 * 0.35 * (0.63 - 0.585) / 0.03, abs=0.02)
+    # default time: strongest base suction of the creep; creep_history's tan psi (x a constant
+    # shear rate) peaks at t_pk = 0.03 s (contacts sampled every 10 ms)
+    assert t0 == pytest.approx(0.03, abs=0.01)
     tg = np.unique(run.grains["t"])
     g = run.grains[run.grains["t"] == tg[np.argmin(np.abs(tg - t0))]]
     gr = tab[tab.kind.isin(["grain", "base_grain"])]

@@ -14,7 +14,8 @@ from postproc import scaling, synthetic
 
 def scaled_history(k, nu_0):
     def h(t):
-        gd, ezz, tp, tt = synthetic.creep_history(np.asarray(t) * k, nu_0, gdot_creep=0.5, t_trig0=0.3)
+        gd, ezz, tp, tt = synthetic.creep_history(np.asarray(t) * k, nu_0, gdot_creep=0.5, t_trig0=0.3,
+                                                  t_peak=np.inf)      # a half sine: peak at t_trig / 2
         return gd * k, ezz * k, tp, tt / k
     return h
 
