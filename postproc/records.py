@@ -17,6 +17,12 @@ OUT_DIR gets, atomically (temporary folder renamed at the end):
 
 The raw grains and contacts files (every grain and contact at every sample) are not kept.
 
+    python -m postproc.records --refresh RECORD_DIR [RECORD_DIR ...]
+
+rewrites the summary.json of existing records from their own files with the current
+failure rules (after a change of postproc/failure.py: the figures and the report always
+recompute the analysis on load, the summary.json beside them then agrees with them).
+
 `load_record(OUT_DIR)` reads a record back as a `schema.Run` whose analysis is the
 record's: the time series, the failure analysis recomputed from it, the slice profiles
 and the contact series. The figures accept it wherever they accept a run folder
@@ -35,7 +41,7 @@ import numpy as np
 from . import failure, run_summary, schema
 from . import observables as ob
 
-__all__ = ["reduce_run", "is_record", "load_record", "load_any", "RECORD_FILES"]
+__all__ = ["reduce_run", "refresh_summary", "is_record", "load_record", "load_any", "RECORD_FILES"]
 
 RECORD_FILES = ("run.json", "timeseries.csv", "summary.json", "grain_profiles.parquet")   # always written
 
@@ -92,6 +98,25 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
     return summ
 
 
+def refresh_summary(folder: str) -> dict:
+    """Rewrite the summary.json of the record ``folder`` from its files with the current
+    failure rules (the 'source' it names is kept); returns the new summary."""
+    path = os.path.join(folder, "summary.json")
+    run = load_record(folder)
+    with open(path) as fh:
+        source = json.load(fh).get("source")
+    summ = run_summary.summary(run) | {"rules": failure.RULES.as_dict(), "source": source}
+    fd, tmp = tempfile.mkstemp(prefix=".summary.", dir=folder)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            json.dump(_clean(summ), fh, indent=1)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+    return summ
+
+
 def is_record(folder: str) -> bool:
     """A reduced record (its files, no raw grains file)."""
     return all(os.path.isfile(os.path.join(folder, f)) for f in RECORD_FILES) and \
@@ -124,9 +149,18 @@ def load_any(folder: str) -> schema.Run:
     return load_record(folder) if is_record(folder) else schema.load_run(folder)
 
 
+def _report(folder: str, s: dict) -> None:
+    print(f"records: {folder}: regime {s['regime']}, fails {s['fails']}, t_trig {s['t_trig']}, t_fail {s['t_fail']}")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        print("usage: python -m postproc.records RUN_DIR OUT_DIR", file=sys.stderr)
+    args = sys.argv[1:]
+    if args[:1] == ["--refresh"] and len(args) > 1:
+        for folder in args[1:]:
+            _report(folder, refresh_summary(folder))
+        sys.exit(0)
+    if len(args) != 2 or args[0].startswith("-"):
+        print("usage: python -m postproc.records RUN_DIR OUT_DIR | --refresh RECORD_DIR [RECORD_DIR ...]",
+              file=sys.stderr)
         sys.exit(2)
-    s = reduce_run(sys.argv[1], sys.argv[2])
-    print(f"records: {sys.argv[2]}: regime {s['regime']}, fails {s['fails']}, t_trig {s['t_trig']}, t_fail {s['t_fail']}")
+    _report(args[1], reduce_run(args[0], args[1]))

@@ -128,3 +128,31 @@ def test_reduced_record_of_a_run(tmp_path):
     assert {"Z", "a_c", "theta_c", "theta_sigma", "mu"} <= set(c.columns) and len(c) == 61
     records.reduce_run(str(run_dir), str(out))
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".record.")]
+
+
+def test_refresh_summary_of_a_record_recomputes_it_with_the_current_rules(tmp_path):
+    """--refresh: a record whose summary.json was written by other rules (here: an edited
+    regime, outcome and tan psi+, as a record made before a change of postproc/failure.py)
+    gets the summary that reduce_run writes today, from the record's own files; its source
+    is kept; a folder that is not a record is refused."""
+    import json
+    import subprocess
+    import sys
+    from postproc import records, synthetic
+    run_dir = tmp_path / "run"
+    synthetic.make_run(str(run_dir), synthetic.base_meta(nu_0=0.62, eta=0.0025), t_end=0.6, dt=4e-3)
+    out = tmp_path / "rec"
+    records.reduce_run(str(run_dir), str(out))
+    fresh = json.loads((out / "summary.json").read_text())
+    stale = fresh | {"regime": "loose", "fails": 0.0, "tan_psi_plus": 9.9}
+    (out / "summary.json").write_text(json.dumps(stale))
+    r = subprocess.run([sys.executable, "-m", "postproc.records", "--refresh", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    got = json.loads((out / "summary.json").read_text())
+    assert got["regime"] == "dense" and got["fails"] == 1.0 and got["source"] == fresh["source"]
+    for k in ("tan_psi_plus", "t_trig", "R_mean", "t_c"):
+        assert got[k] == pytest.approx(fresh[k], rel=1e-9), k
+    assert not [p for p in out.iterdir() if p.name.startswith(".summary.")]
+    with pytest.raises(FileNotFoundError, match="not a reduced record"):
+        records.refresh_summary(str(run_dir))
