@@ -316,7 +316,6 @@ print(f"avalanche: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grain
       f"profile {args.profile}, lattice {meta['L_x'] / dx:.0f} x {meta['L_y'] / dx:.0f} x {nz}, kappa {kappa:.3g}, "
       f"{'resumed at step %d' % state['step'] if resume else 'from rest'}", flush=True)
 t_run0 = time.time()
-start_step = state["step"]
 sub_steps = max(1, int(round(dx / P["lattice_velocity"] / dt)))   # DEM steps per fluid step (as the fix)
 seg_steps = sub_steps * max(1, int(round(P["checkpoint_every"] / (dt * sub_steps))))
 info = None
@@ -438,7 +437,7 @@ run = runjson.make(
                      "dem": state["wall"] - state["time_fluid"] - state["time_coupling"] - state["time_output"],
                      "note": "all segments (a resumed run counts the committed ones too); dem includes the "
                              "start of each segment (read restart, rebuild the lattice)"},
-    "wall_per_simulated_s": wall_run / max(t_done - start_step * dt, 1e-300),
+    "wall_per_simulated_s": (state["wall"] + time_conv) / max(t_done, 1e-300),   # the whole run
     "resumed": bool(resume), "segments": state["segments"],
 }
 bedio.write_json(out / "run.json", run)

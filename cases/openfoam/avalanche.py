@@ -467,9 +467,12 @@ def main(argv=None):
     print(f"avalanche.py: bed {args.bed} (nu_0 = {nu0}, {meta['N_mobile']} mobile grains, tile {P['tile']}), "
           f"theta = {args.theta} deg, profile {args.profile}, mesh {mesh['nx']}x{mesh['ny']}x{mesh['nz']}, "
           f"{n_end} steps of {dt} s, kappa {kappa:.3g}, {'resuming' if resume else 'from rest'}", flush=True)
+    wall_file = case / "wall_s"                  # wall time of the earlier processes of this run
+    wall_before = float(wall_file.read_text()) if resume and wall_file.exists() else 0.0
     t0 = time.time()
     rc = subprocess.call(["sh", str(case / "Allrun")] + (["-resume"] if resume else []))
-    wall = time.time() - t0
+    wall = wall_before + time.time() - t0        # the whole run (a killed process's share is lost)
+    wall_file.write_text(repr(wall))
     if rc != 0:
         log = case / "log.DPMFoam"
         tail = log.read_text()[-2000:] if log.exists() else ""

@@ -288,7 +288,6 @@ def sampler():
 
 
 start_frac = O.time / P["t_end"]
-start_time = O.time
 if not resume:                        # every input checked: take the folder, clear an earlier attempt
     runident.lock_folder(out, die)
     if ckpt.exists():
@@ -379,7 +378,7 @@ run = {**run_inputs("done"), "t_end": O.time,
                         "output": time_output,
                         "dem": wall_run - time_fluid - time_coupling - time_output,
                         "note": "this process only (a resumed run counts from its restart)"},
-       "wall_per_simulated_s": wall_run / max(O.time - start_time, 1e-300),
+       "wall_per_simulated_s": (wall_before + wall_run) / max(O.time, 1e-300),   # the whole run
        "resumed": bool(resume)}
 bedio.write_json(out / "run.json", run)
 print(f"avalanche: done, t = {O.time:.4f} s in {wall_run:.1f} s wall; outputs in {out}")

@@ -89,6 +89,8 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     rb = json.loads((b / "run.json").read_text())
     assert rb["resumed"] is True and rb["segments"] >= 2
+    # the cost per simulated second is the whole run's (every segment), not the last process's
+    assert rb["wall_per_simulated_s"] == pytest.approx(rb["wall_time_s"] / rb["t_end"], rel=1e-9)
     # Bitwise identical: every column of every table. Every segment, in the uninterrupted run
     # too, starts from the restart files the previous one wrote, and the segments are fixed in
     # simulated time (before, their length followed the wall clock: contact forces were summed

@@ -121,6 +121,9 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     # the cost split counts this process only (the engine's timers are saved with the scene)
     ws = rb["wall_split_s"]
     assert 0 <= ws["fluid"] <= ws["total"] and ws["dem"] >= 0, ws
+    # the cost per simulated second is the whole run's (every segment), not the last process's
+    assert rb["wall_per_simulated_s"] == pytest.approx(rb["wall_time_s"] / rb["t_end"], rel=1e-9)
+    assert rb["wall_time_s"] > ws["total"]     # the killed first process's committed segments count
     # Bitwise identical: every column of every table (raw_differences with no tolerance
     # compares all values exactly). The uninterrupted run reloads each checkpoint it writes,
     # as the resumed process does: before that, loading rebuilt the collider's lists in
