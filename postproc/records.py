@@ -38,6 +38,8 @@ import tempfile
 
 import numpy as np
 
+from immersed.bedio import write_json
+
 from . import failure, run_summary, schema
 from . import observables as ob
 
@@ -71,15 +73,14 @@ def reduce_run(run_dir: str, out_dir: str) -> dict:
     """Write the reduced record of run_dir into out_dir (module docstring); returns the summary."""
     run = schema.load_run(run_dir)
     ts, _ = run_summary.analyse(run)
-    summ = run_summary.summary(run) | {"rules": failure.RULES.as_dict(), "source": os.path.abspath(run_dir)}
+    summ = _summary(run, os.path.abspath(run_dir))
     parent = os.path.dirname(os.path.abspath(out_dir))
     os.makedirs(parent, exist_ok=True)
     tmp = tempfile.mkdtemp(prefix=".record.", dir=parent)
     try:
         shutil.copyfile(os.path.join(run_dir, "run.json"), os.path.join(tmp, "run.json"))
         ts.to_csv(os.path.join(tmp, "timeseries.csv"), index=False)
-        with open(os.path.join(tmp, "summary.json"), "w") as fh:
-            json.dump(_clean(summ), fh, indent=1)
+        write_json(os.path.join(tmp, "summary.json"), _clean(summ))
         from .figures import _common, fig03
         _common.fine_profiles(run).to_parquet(os.path.join(tmp, "grain_profiles.parquet"), index=False)
         if run.fluid is not None:
@@ -105,16 +106,14 @@ def refresh_summary(folder: str) -> dict:
     run = load_record(folder)
     with open(path) as fh:
         source = json.load(fh).get("source")
-    summ = run_summary.summary(run) | {"rules": failure.RULES.as_dict(), "source": source}
-    fd, tmp = tempfile.mkstemp(prefix=".summary.", dir=folder)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(_clean(summ), fh, indent=1)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    summ = _summary(run, source)
+    write_json(path, _clean(summ))
     return summ
+
+
+def _summary(run, source) -> dict:
+    """summary.json's content: run_summary.summary, the failure rules and the raw run's folder."""
+    return run_summary.summary(run) | {"rules": failure.RULES.as_dict(), "source": source}
 
 
 def is_record(folder: str) -> bool:

@@ -421,6 +421,7 @@ time_conv = time.time() - t_conv0
 
 ver = re.search(r"LIGGGHTS \(Version ([^)]*)\)", info["text"]) if info else None
 t_done = state["step"] * dt
+wall_total = state["wall"] + time_conv   # every committed segment and the conversion of the outputs
 run = runjson.make(
     "done", "liggghts", args.profile, args.bed, args.theta, nu0, meta | {"d_mean": d_mean}, P, gvec, t_done,
     derived={"dt_DEM": dt, "dt_LBM": state.get("dt_LBM"), "substeps": state.get("substeps"), "tau": state.get("tau"),
@@ -431,13 +432,13 @@ run = runjson.make(
                                    "(relax_block); then velocities zeroed and t = 0", **state.get("relax", {})}},
     versions={"git_commit": commit, "liggghts": ver.group(1) if ver else "unknown", "engine": "fix lbm/fluid " + commit},
 ) | {
-    "wall_time_s": state["wall"] + time_conv,
-    "wall_split_s": {"total": state["wall"] + time_conv, "fluid": state["time_fluid"],
+    "wall_time_s": wall_total,
+    "wall_split_s": {"total": wall_total, "fluid": state["time_fluid"],
                      "coupling": state["time_coupling"], "output": state["time_output"] + time_conv,
                      "dem": state["wall"] - state["time_fluid"] - state["time_coupling"] - state["time_output"],
                      "note": "all segments (a resumed run counts the committed ones too); dem includes the "
                              "start of each segment (read restart, rebuild the lattice)"},
-    "wall_per_simulated_s": (state["wall"] + time_conv) / max(t_done, 1e-300),   # the whole run
+    "wall_per_simulated_s": wall_total / max(t_done, 1e-300),
     "resumed": bool(resume), "segments": state["segments"],
 }
 bedio.write_json(out / "run.json", run)

@@ -372,13 +372,14 @@ time_fluid, time_coupling = fluid.timeFluid - fluid0, fluid.timeCoupling - coupl
 take_samples(O.iter)
 assemble_outputs()
 
+wall_total = wall_before + wall_run   # the whole run: the committed segments before this process too
 run = {**run_inputs("done"), "t_end": O.time,
-       "wall_time_s": wall_before + wall_run,
+       "wall_time_s": wall_total,
        "wall_split_s": {"total": wall_run, "fluid": time_fluid, "coupling": time_coupling,
                         "output": time_output,
                         "dem": wall_run - time_fluid - time_coupling - time_output,
                         "note": "this process only (a resumed run counts from its restart)"},
-       "wall_per_simulated_s": (wall_before + wall_run) / max(O.time, 1e-300),   # the whole run
+       "wall_per_simulated_s": wall_total / max(O.time, 1e-300),
        "resumed": bool(resume)}
 bedio.write_json(out / "run.json", run)
 print(f"avalanche: done, t = {O.time:.4f} s in {wall_run:.1f} s wall; outputs in {out}")

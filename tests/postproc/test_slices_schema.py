@@ -153,6 +153,6 @@ def test_refresh_summary_of_a_record_recomputes_it_with_the_current_rules(tmp_pa
     assert got["regime"] == "dense" and got["fails"] == 1.0 and got["source"] == fresh["source"]
     for k in ("tan_psi_plus", "t_trig", "R_mean", "t_c"):
         assert got[k] == pytest.approx(fresh[k], rel=1e-9), k
-    assert not [p for p in out.iterdir() if p.name.startswith(".summary.")]
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]      # no temporary file left
     with pytest.raises(FileNotFoundError, match="not a reduced record"):
         records.refresh_summary(str(run_dir))
