@@ -12,3 +12,9 @@
 - check: nu0.63_th26_eta0.0025_c6_rs0.03_notanhist
   baseline: ../grid/nu0.63_th26_eta0.0025_c6_rs0.03
   what: tangential contact history at t = 0 (none, as LIGGGHTS starts for S1, the run's own t = 0 bed with pre_relax false, vs the relaxation's)
+- check: nu0.63_th26_eta0.0025_c6_rs0.03_notanhist_knpert
+  baseline: nu0.63_th26_eta0.0025_c6_rs0.03_notanhist
+  what: sensitivity of the first slip to a perturbation (kn x (1 + 1e-10), YADE, same t = 0 state)
+- check: nu0.63_th26_eta0.0025_c6_rs0.03_liggghts_knpert
+  baseline: ../liggghts/nu0.63_th26_eta0.0025_c6_rs0.03
+  what: sensitivity of the first slip to a perturbation (kn x (1 + 1e-10), LIGGGHTS, same t = 0 state)
