@@ -334,6 +334,8 @@ while state["step"] < n_end:
         state["relax"] = {"steps": int(float(rel[-1][0])), "kinetic_energy_J": float(rel[-1][1])}
         ke, ke_refuse = state["relax"]["kinetic_energy_J"], relax_ke_refuse()
         if not ke < ke_refuse:   # the loop ran out (200000 steps) with the grains still moving
+            for f in (ckpt, work):
+                shutil.rmtree(f, ignore_errors=True)   # this first segment's files: a refused bed leaves no run
             die(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
                 f"{ke_refuse:.3g} J (rms grain speed 1e-3 m/s) after {state['relax']['steps']} steps "
                 f"at kn = {P['kn']:.3g} N/m")
