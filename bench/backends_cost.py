@@ -17,7 +17,7 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-from immersed import bedio
+from immersed import bedio, liggghtsinput
 
 bed_path, n = sys.argv[1], int(sys.argv[2]) if len(sys.argv) > 2 else 5000
 k = int(sys.argv[3]) if len(sys.argv) > 3 else 1
@@ -45,28 +45,14 @@ y = subprocess.run(["yade", "-j", "1", "-n", "-x", str(ROOT / "bench" / "yade_de
 ry = json.loads([l for l in y.stdout.splitlines() if l.startswith("RESULT ")][-1][7:])
 
 d = meta["d_mean"]
-lines = [f"{len(bed)} atoms", "2 atom types", f"0 {meta['L_x']!r} xlo xhi", f"0 {meta['L_y']!r} ylo yhi",
-         f"{-d!r} {meta['z_base'] + meta['H_s'] + 30 * d!r} zlo zhi", "", "Atoms", ""]
-lines += [f"{int(r.id) + 1} {2 if r.fixed else 1} {2 * r.r!r} 2600 {r.x!r} {r.y!r} {r.z!r}" for r in bed.itertuples()]
-(tmp / "bed.data").write_text("bench\n\n" + "\n".join(lines) + "\n")
-(tmp / "in.bench").write_text(f"""units si
-atom_style granular
-atom_modify map array sort 0 0.0
-communicate single vel yes
-newton off
-boundary p p f
+(tmp / "bed.data").write_text(liggghtsinput.data_file(bed, meta, 2600.0, meta["z_base"] + meta["H_s"] + 30 * d, "bench"))
+LAW = {"kn": 1e4, "kt_over_kn": 0.8, "gamma_n": 0.057, "gamma_t": 0.0, "mu_s": 0.4}   # the smoke law
+(tmp / "in.bench").write_text(f"""{liggghtsinput.SETUP}boundary p p f
 read_data bed.data
 group mobile type 1
 neighbor {0.2 * d!r} bin
 neigh_modify delay 0 exclude type 2 2
-fix m1 all property/global kn peratomtypepair 2 1e4 1e4 1e4 1e4
-fix m2 all property/global kt peratomtypepair 2 8e3 8e3 8e3 8e3
-fix m3 all property/global gamman_abs peratomtypepair 2 0.057 0.057 0.057 0.057
-fix m4 all property/global gammat_abs peratomtypepair 2 0 0 0 0
-fix m5 all property/global coefficientFriction peratomtypepair 2 0.4 0.4 0.4 0.4
-pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on
-pair_coeff * *
-timestep 1e-6
+{liggghtsinput.contact_law(LAW)}timestep 1e-6
 fix integr mobile nve/sphere
 fix grav all gravity 9.81 vector 0.4383711467890774 0 -0.898794046299167
 thermo 100000

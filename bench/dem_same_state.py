@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-from immersed import bedio, runparams  # noqa: E402
+from immersed import bedio, liggghtsinput, runparams  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("bed")
@@ -49,30 +49,14 @@ if y.returncode != 0:
     sys.exit("dem_same_state.py: error: yade: " + (y.stderr or y.stdout)[-800:])
 
 d = meta["d_mean"]
-lines = [f"{len(bed)} atoms", "2 atom types", f"0 {meta['L_x']!r} xlo xhi", f"0 {meta['L_y']!r} ylo yhi",
-         f"{-d!r} {float(bed.z.max()) + 20 * d!r} zlo zhi", "", "Atoms", ""]
-lines += [f"{int(r.id) + 1} {2 if r.fixed else 1} {2 * r.r!r} {P['rho_s']!r} {r.x!r} {r.y!r} {r.z!r}"
-          for r in bed.itertuples()]
-(tmp / "bed.data").write_text("dem_same_state\n\n" + "\n".join(lines) + "\n")
-kt = P["kt_over_kn"] * P["kn"]
-(tmp / "in.dry").write_text(f"""units si
-atom_style granular
-atom_modify map array sort 0 0.0
-communicate single vel yes
-newton off
-boundary p p f
+(tmp / "bed.data").write_text(liggghtsinput.data_file(bed, meta, P["rho_s"], float(bed.z.max()) + 20 * d,
+                                                      "dem_same_state"))
+(tmp / "in.dry").write_text(f"""{liggghtsinput.SETUP}boundary p p f
 read_data bed.data
 group mobile type 1
 neighbor {0.2 * d!r} bin
 neigh_modify delay 0 exclude type 2 2
-fix m1 all property/global kn peratomtypepair 2 {4 * (repr(P['kn']) + ' ')}
-fix m2 all property/global kt peratomtypepair 2 {4 * (repr(kt) + ' ')}
-fix m3 all property/global gamman_abs peratomtypepair 2 {4 * (repr(P['gamma_n']) + ' ')}
-fix m4 all property/global gammat_abs peratomtypepair 2 {4 * (repr(P['gamma_t']) + ' ')}
-fix m5 all property/global coefficientFriction peratomtypepair 2 {4 * (repr(P['mu_s']) + ' ')}
-pair_style gran model hooke/stiffness tangential history absolute_damping on limitForce on
-pair_coeff * *
-timestep {dt!r}
+{liggghtsinput.contact_law(P)}timestep {dt!r}
 fix integr mobile nve/sphere
 fix grav all gravity {geff!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
 variable t equal time
