@@ -1,6 +1,7 @@
-"""The same bed, dry, from the same state, in both DEM backends: does the contact law or the
-integrator make the two codes' grains move differently? (The immersed dense bed's first slip
-is 13 % faster in LIGGGHTS than in YADE from the same t = 0 state; this takes the fluid out.)
+"""The same bed, dry, from the same state, in both DEM backends: do the contact law and the
+integrator make the two codes' grains move differently? A granular bed is chaotic, so the two
+codes' trajectories part after a few milliseconds whatever they do; compare their difference
+with the spread that a perturbation of k_n by 1e-10 gives inside one code (--kn).
 
     containers/run python3 bench/dem_same_state.py BED.parquet [--theta 26] [--t-end 0.06] [--kn KN] [--csv OUT]
 
