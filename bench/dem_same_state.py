@@ -75,15 +75,13 @@ ry = np.loadtxt(tmp / "yade.csv", skiprows=1)
 rl = np.loadtxt(tmp / "liggghts.txt", comments="#")
 ty, vy = ry[:, 0], ry[:, 1]
 vl = np.interp(ty, np.r_[0.0, rl[:, 0]], np.r_[0.0, rl[:, 1]])   # fix print starts at step `every`; at rest at t = 0
-n = len(ty)
 print(f"{'t [ms]':>7} {'v_x YADE [mm/s]':>16} {'v_x LIGGGHTS':>13} {'ratio L/Y':>9}")
-for k in range(0, n, max(1, int(round(0.002 / (every * dt))))):
+for k in range(0, len(ty), max(1, int(round(0.002 / (every * dt))))):
     print(f"{1e3 * ty[k]:7.1f} {1e3 * vy[k]:16.4f} {1e3 * vl[k]:13.4f} {vl[k] / vy[k] if vy[k] else float('nan'):9.3f}")
 if a.csv:
     np.savetxt(a.csv, np.column_stack([ty, vy, vl]), header="t vx_yade vx_liggghts", comments="", delimiter=",")
 ky, kl = int(np.argmax(vy)), int(np.argmax(vl))
-tl = ty
 print(json.dumps({"bed": a.bed, "theta_deg": a.theta, "kn": P["kn"], "t_end": a.t_end,
                   "max_vx_yade": float(vy[ky]), "t_max_yade": float(ty[ky]),
-                  "max_vx_liggghts": float(vl[kl]), "t_max_liggghts": float(tl[kl]),
-                  "disp_yade": float(np.trapezoid(vy, ty)), "disp_liggghts": float(np.trapezoid(vl, tl))}))
+                  "max_vx_liggghts": float(vl[kl]), "t_max_liggghts": float(ty[kl]),
+                  "disp_yade": float(np.trapezoid(vy, ty)), "disp_liggghts": float(np.trapezoid(vl, ty))}))

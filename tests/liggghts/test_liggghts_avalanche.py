@@ -120,24 +120,11 @@ def test_a_bed_that_does_not_come_to_rest_is_refused(tmp_path):
     base fall under the relaxation's viscous damping (time 1000 dt) at their terminal speed
     g' 1000 dt = 6e-3 m/s, so after its 200000 steps (0.2 s, 1.2 mm < 8 d of fall) the rms
     speed is still above 1e-3 m/s: exit 2, one error line, no outputs of a run."""
-    from immersed import bedio
     d = 6.9e-4
-    L = 4 * d
-    rows = [((i + 0.5) * d, (j + 0.5) * d, 0.5 * d, 0.5 * d, True) for i in range(4) for j in range(4)]
-    z_base = d
-    rows += [((i + 1.0) * 2 * d - d, (j + 1.0) * 2 * d - d, z_base + 8.5 * d, 0.49 * d, False)
-             for i in range(2) for j in range(2)]
-    g = pd.DataFrame(rows, columns=["x", "y", "z", "r", "fixed"])
-    g.insert(0, "id", range(len(g)))
-    H_s = 10 * d
-    mob = g[~g.fixed]
-    nu = bedio.slab_packing_fraction(mob.z.to_numpy(), mob.r.to_numpy(), L, L, z_base, z_base + H_s)
-    meta = {"L_x": L, "L_y": L, "z_base": z_base, "H_s": H_s, "nu_0": float(nu), "N_mobile": len(mob),
-            "N_fixed": int(g.fixed.sum()), "d_mean": d, "seed": 0, "preparation": {"kind": "test, hovering grains"},
-            "code_version": "test"}
-    bedio.write_bed(tmp_path, "bed_hover", g, meta)
+    hovering = [((2 * i + 1) * d, (2 * j + 1) * d, 9.5 * d, 0.49 * d) for i in range(2) for j in range(2)]
+    bed_hover = _yade_case_test().write_lattice_bed(tmp_path, "bed_hover", hovering, 10 * d, "test, hovering grains")
     out = tmp_path / "run"
-    p = run(tmp_path / "bed_hover.parquet", out, "--set", "t_end=0.0005")
+    p = run(bed_hover, out, "--set", "t_end=0.0005")
     assert p.returncode == 2, p.stdout[-2000:] + p.stderr[-2000:]
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
     assert len(errs) == 1 and "pre-relaxation did not reach rest" in errs[0] and "200000 steps" in errs[0], p.stderr

@@ -18,36 +18,37 @@ REPO = Path(__file__).resolve().parents[2]
 SCRIPT = REPO / "cases" / "yade" / "avalanche.py"
 
 
+def write_lattice_bed(out, name, mobile, H_s, kind):
+    """A small bed in the common bed format: a 4 x 4 base layer of fixed grains (d = 6.9e-4 m)
+    on the floor, L = 4 d, with the mobile grains `mobile` [(x, y, z, r)] above it, z_base = d
+    and the slab height H_s [m]; returns the bed file's path."""
+    from immersed import bedio
+    d = 6.9e-4
+    L = 4 * d
+    rows = [((i + 0.5) * d, (j + 0.5) * d, 0.5 * d, 0.5 * d, True) for i in range(4) for j in range(4)]
+    rows += [(x, y, z, r, False) for x, y, z, r in mobile]
+    g = pd.DataFrame(rows, columns=["x", "y", "z", "r", "fixed"])
+    g.insert(0, "id", range(len(g)))
+    z_base = d
+    mob = g[~g.fixed]
+    nu = bedio.slab_packing_fraction(mob.z.to_numpy(), mob.r.to_numpy(), L, L, z_base, z_base + H_s)
+    meta = {"L_x": L, "L_y": L, "z_base": z_base, "H_s": H_s, "nu_0": float(nu), "N_mobile": len(mob),
+            "N_fixed": int(g.fixed.sum()), "d_mean": d, "seed": 0, "preparation": {"kind": kind},
+            "code_version": "test"}
+    bedio.write_bed(out, name, g, meta)
+    return out / f"{name}.parquet"
+
+
 @pytest.fixture(scope="module")
 def bed(tmp_path_factory):
     """A small regular bed in the common bed format (the avalanche script's mechanics do
     not need a random packing, and this keeps the test independent of the preparation):
     a 4 x 4 base layer of fixed grains on the floor, 4 x 4 x 5 mobile grains above it on
     a simple cubic lattice with 2 % gaps, L = 4 d."""
-    import sys
-    from immersed import bedio
     d = 6.9e-4
-    L = 4 * d
-    rows = []
-    for i in range(4):
-        for j in range(4):
-            rows.append(((i + 0.5) * d, (j + 0.5) * d, 0.5 * d, 0.5 * d, True))
-    z_base = d
-    for k in range(5):
-        for i in range(4):
-            for j in range(4):
-                rows.append(((i + 0.5) * d, (j + 0.5) * d, z_base + (0.51 + 1.02 * k) * d, 0.49 * d, False))
-    g = pd.DataFrame(rows, columns=["x", "y", "z", "r", "fixed"])
-    g.insert(0, "id", range(len(g)))
-    H_s = 5 * 1.02 * d
-    mob = g[~g.fixed]
-    nu = bedio.slab_packing_fraction(mob.z.to_numpy(), mob.r.to_numpy(), L, L, z_base, z_base + H_s)
-    meta = {"L_x": L, "L_y": L, "z_base": z_base, "H_s": H_s, "nu_0": float(nu), "N_mobile": len(mob),
-            "N_fixed": int(g.fixed.sum()), "d_mean": d, "seed": 0, "preparation": {"kind": "test lattice"},
-            "code_version": "test"}
-    out = tmp_path_factory.mktemp("beds")
-    bedio.write_bed(out, "bed_test", g, meta)
-    return out / "bed_test.parquet"
+    mobile = [((i + 0.5) * d, (j + 0.5) * d, d + (0.51 + 1.02 * k) * d, 0.49 * d)
+              for k in range(5) for i in range(4) for j in range(4)]
+    return write_lattice_bed(tmp_path_factory.mktemp("beds"), "bed_test", mobile, 5 * 1.02 * d, "test lattice")
 
 
 def run(bed, out, *extra, timeout=900):
