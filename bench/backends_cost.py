@@ -47,12 +47,7 @@ ry = json.loads([l for l in y.stdout.splitlines() if l.startswith("RESULT ")][-1
 d = meta["d_mean"]
 (tmp / "bed.data").write_text(liggghtsinput.data_file(bed, meta, 2600.0, meta["z_base"] + meta["H_s"] + 30 * d, "bench"))
 LAW = {"kn": 1e4, "kt_over_kn": 0.8, "gamma_n": 0.057, "gamma_t": 0.0, "mu_s": 0.4}   # the smoke law
-(tmp / "in.bench").write_text(f"""{liggghtsinput.SETUP}boundary p p f
-read_data bed.data
-group mobile type 1
-neighbor {0.2 * d!r} bin
-neigh_modify delay 0 exclude type 2 2
-{liggghtsinput.contact_law(LAW)}timestep 1e-6
+(tmp / "in.bench").write_text(f"""{liggghtsinput.SETUP}{liggghtsinput.READ_BED}{liggghtsinput.groups_and_neighbour(d)}{liggghtsinput.contact_law(LAW)}timestep 1e-6
 fix integr mobile nve/sphere
 fix grav all gravity 9.81 vector 0.4383711467890774 0 -0.898794046299167
 thermo 100000

@@ -52,12 +52,7 @@ if y.returncode != 0:
 d = meta["d_mean"]
 (tmp / "bed.data").write_text(liggghtsinput.data_file(bed, meta, P["rho_s"], float(bed.z.max()) + 20 * d,
                                                       "dem_same_state"))
-(tmp / "in.dry").write_text(f"""{liggghtsinput.SETUP}boundary p p f
-read_data bed.data
-group mobile type 1
-neighbor {0.2 * d!r} bin
-neigh_modify delay 0 exclude type 2 2
-{liggghtsinput.contact_law(P)}timestep {dt!r}
+(tmp / "in.dry").write_text(f"""{liggghtsinput.SETUP}{liggghtsinput.READ_BED}{liggghtsinput.groups_and_neighbour(d)}{liggghtsinput.contact_law(P)}timestep {dt!r}
 fix integr mobile nve/sphere
 fix grav all gravity {geff!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
 variable t equal time

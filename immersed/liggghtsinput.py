@@ -3,19 +3,25 @@ and the DEM comparisons in bench/: the session set-up, a bed as a data file, and
 spring-dashpot contact law (docs/physics.md section 2) as LIGGGHTS writes it.
 
     SETUP                                   units, atom style, no Newton's third law across ranks
+    READ_BED                                periodic x, y and fixed z boundaries, read bed.data
     data_file(bed, meta, rho_s, z_hi, title)  text of a data file: type 1 mobile, type 2 fixed
+    groups_and_neighbour(d_mean)            groups mobile / base, neighbour skin 0.2 d_mean
     contact_law(P)                          property/global fixes + pair gran hooke/stiffness
 
 SI units throughout; the data file's atom ids are the bed's ids + 1."""
 from __future__ import annotations
 
-__all__ = ["SETUP", "data_file", "contact_law"]
+__all__ = ["SETUP", "READ_BED", "data_file", "groups_and_neighbour", "contact_law"]
 
 SETUP = """units si
 atom_style granular
 atom_modify map array sort 0 0.0
 communicate single vel yes
 newton off
+"""
+
+READ_BED = """boundary p p f
+read_data bed.data
 """
 
 
@@ -29,6 +35,16 @@ def data_file(bed, meta: dict, rho_s: float, z_hi: float, title: str) -> str:
     for row in bed.itertuples():
         lines.append(f"{int(row.id) + 1} {2 if row.fixed else 1} {2 * row.r!r} {rho_s!r} {row.x!r} {row.y!r} {row.z!r}")
     return "\n".join(lines) + "\n"
+
+
+def groups_and_neighbour(d_mean: float) -> str:
+    """Groups `mobile` (type 1) and `base` (type 2, the fixed grains), a neighbour skin of
+    0.2 d_mean [m] rebuilt every step as needed, no neighbour pairs between fixed grains."""
+    return f"""group mobile type 1
+group base type 2
+neighbor {0.2 * d_mean!r} bin
+neigh_modify delay 0 exclude type 2 2
+"""
 
 
 def contact_law(P: dict) -> str:
