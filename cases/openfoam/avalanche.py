@@ -446,6 +446,12 @@ def main(argv=None):
     sigma_zz = nu0 * (P["rho_s"] - P["rho_f"]) * P["g"] * meta["H_s"] * math.cos(theta)
     kappa = P["kn"] / (sigma_zz * meta["d_mean"]) if sigma_zz > 0 else math.inf
 
+    prep_kn = (meta.get("preparation") or {}).get("kn")
+    if "source_run" not in meta and prep_kn and abs(prep_kn / P["kn"] - 1) > 0.01 and not P["settle_time"]:
+        print(f"avalanche.py: warning: the bed was prepared with kn = {prep_kn:g} N/m and this run's kn is "
+              f"{P['kn']:g} N/m: DPMFoam does not relax it first, so its contacts spring back at t = 0 "
+              f"(README.md, 'Starting state'); start from a relaxed state (cases/yade/bed_from_run.py)",
+              file=sys.stderr)
     out = Path(args.out)
     case = out / "case"
     resume = args.resume and (case / "constant" / "ready").exists()
@@ -481,6 +487,13 @@ def main(argv=None):
     if abs(tlast - n_end * dt) > 0.5 * dt:
         die(f"DPMFoam stopped at t = {tlast} s before t_end = {n_end * dt} s; see {case}/log.DPMFoam")
     g, f = convert(case, P, grains, mesh, dt, body_force(P, theta), cp["length_unit_m"])
+    from immersed import runaway
+    limit = runaway.speed_limit(P["g"], mesh["z_top"])
+    bad = runaway.first_runaway(g, limit)
+    if bad:
+        die(f"DPMFoam diverged: a grain moves at {bad[1]:.3g} m/s at t = {bad[0]:.6g} s, above the "
+            f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); nothing written, "
+            f"the case is kept in {case}")
     bedio.write_table(out / "grains.parquet", g)
     bedio.write_table(out / "fluid_profiles.parquet", f)
     bedio.write_table(out / "contacts.parquet", empty_contacts())
