@@ -75,7 +75,8 @@ paper-figures-inside: build-inside
 	python -m immersed.records_tree --records records/paper/grid --set-up eta0.0025_c6_rs0.03 \
 	  --beds records/paper/beds_seed1 --repose records/paper/repose --base workflow/config/paper.yaml \
 	  --config results/paper-records.yaml \
-	  $(if $(wildcard records/paper/liggghts/nu*),--backend-records liggghts=records/paper/liggghts)
+	  $(if $(wildcard records/paper/liggghts/nu*),--backend-records liggghts=records/paper/liggghts) \
+	  $(if $(wildcard records/paper/openfoam/nu*),--backend-records openfoam=records/paper/openfoam)
 	snakemake -c $(JOBS) --configfile results/paper-records.yaml
 	# viscosity scaling: each record of records/paper/scaling/ against the campaign's run of its bed
 	for r in records/paper/scaling/*/; do [ -d "$$r" ] || continue; b=$$(basename "$$r"); \

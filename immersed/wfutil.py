@@ -11,7 +11,7 @@ import os
 
 __all__ = [
     "KNOWN_BACKENDS", "ConfigError", "validate_config",
-    "check_config", "nu_tag", "theta_tag", "grid", "thetas", "ref_backend",
+    "check_config", "nu_tag", "theta_tag", "grid", "thetas", "ref_backend", "compared_backends",
     "FIGURES", "figure_list", "figure_runs", "run_dir", "bed_file", "RAW_FILES",
 ]
 
@@ -162,11 +162,23 @@ def grid(config: dict, backend: str | None = None) -> list[tuple[str, str]]:
     return _grid_points(sub if sub is not None else config["grid"])
 
 
-def shared_grid(config: dict) -> list[tuple[str, str]]:
-    """The grid points that more than one backend runs (what figures S1/S2 compare), in
+CROSS_CHECK = "openfoam"   # the unresolved CFD-DEM cross-check: figure S2, not S1
+
+
+def shared_grid(config: dict, backends: list[str] | None = None) -> list[tuple[str, str]]:
+    """The grid points that more than one of `backends` (default: the config's) runs, in
     config order; empty with a single backend."""
-    bs = config["backends"]
+    bs = config["backends"] if backends is None else backends
     return [k for k in grid(config) if sum(k in grid(config, b) for b in bs) > 1]
+
+
+def compared_backends(config: dict, fig: str) -> list[str]:
+    """The backends figure S1 compares (every backend but the OpenFOAM cross-check) or S2
+    (the reference backend and OpenFOAM, when it is among the backends)."""
+    bs = list(config["backends"])
+    if fig == "S2":
+        return list(dict.fromkeys([ref_backend(config), CROSS_CHECK])) if CROSS_CHECK in bs else []
+    return [b for b in bs if b != CROSS_CHECK]
 
 
 def beds(config: dict) -> list[str]:
@@ -210,9 +222,9 @@ FIGURES = {
     "19": ("theta_c and theta_sigma vs eps_zx", "main"),
     "20": ("a_c vs eps_zx for every theta at the dense nu_0", "dense_all"),
     "21": ("<R> vs tan theta with Eq. 42 and its linear approximation", "all"),
-    "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every backend (same beds)", "backends"),
-    "S2": ("OpenFOAM cross-check: v_x^cm(t), nu(t), p_f(0,t) of every backend on the same beds "
-           "(add openfoam to backends; cases/openfoam/crosscheck.py for single pairs)", "backends"),
+    "S1": ("backend comparison: v_x^cm(t), nu(t), p_f(0,t) overlaid for every DEM backend (same beds)", "backends"),
+    "S2": ("OpenFOAM cross-check: v_x^cm(t), nu(t), p_f(0,t) of the reference backend and OpenFOAM on the same beds "
+           "(add openfoam to backends; cases/openfoam/crosscheck.py for single pairs)", "openfoam"),
     "S3": ("LBM fluid solver validation sheet (Poiseuille, Taylor-Green, sphere drag; "
            "postproc.validation_data runs lbmcore, ~1 min)", "none"),
 }
@@ -260,9 +272,9 @@ def figure_runs(config: dict, fig: str) -> list[tuple[str, str, str]]:
         return out
     if sel == "all":
         return [(b, n, t) for n, t in g]
-    if sel == "backends":   # the points more than one backend runs, every backend that runs them
-        return [(bb, n, t) for bb in config["backends"] for n, t in shared_grid(config)
-                if (n, t) in grid(config, bb)]
+    if sel in ("backends", "openfoam"):   # the points two compared backends run, every one that runs them
+        bs = compared_backends(config, fig)
+        return [(bb, n, t) for bb in bs for n, t in shared_grid(config, bs) if (n, t) in grid(config, bb)]
     raise KeyError(sel)
 
 

@@ -46,7 +46,7 @@ def test_every_figure_and_the_report_exist(built):
         # S2 (OpenFOAM cross-check) is a placeholder unless openfoam is among the backends, S1
         # (backend comparison) unless a bed is run by two backends
         made = key in PP and not (key == "S2" and "openfoam" not in built["cfg"]["backends"]) \
-            and not (key in ("S1", "S2") and not wfutil.shared_grid(built["cfg"]))
+            and not (key in ("S1", "S2") and not wfutil.figure_runs(built["cfg"], fig))
         assert info["status"] == ("ok" if made else "placeholder"), info
     rep = open(os.path.join(tree, "results", prof, "report.md")).read()
     for fig in wfutil.FIGURES:

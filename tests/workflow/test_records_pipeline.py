@@ -129,6 +129,13 @@ def test_backend_grids_shared_points_and_validation(tmp_path):
     wfutil.check_config(part)
     assert wfutil.grid(part, "liggghts") == [("0.62", "28")] and wfutil.grid(part, "yade") == wfutil.grid(cfg)
     assert wfutil.figure_runs(part, "S1") == [("yade", "0.62", "28"), ("liggghts", "0.62", "28")]
+    assert wfutil.figure_runs(part, "S2") == []            # no openfoam: S2 a placeholder
+    # three backends: S1 compares the DEM backends, S2 the reference with OpenFOAM on OpenFOAM's beds
+    three = part | {"backends": ["yade", "liggghts", "openfoam"],
+                    "backend_grids": {**part["backend_grids"], "openfoam": [{"theta": 26.0, "nu0": [0.57]}]}}
+    wfutil.check_config(three)
+    assert wfutil.figure_runs(three, "S1") == [("yade", "0.62", "28"), ("liggghts", "0.62", "28")]
+    assert wfutil.figure_runs(three, "S2") == [("yade", "0.57", "26"), ("openfoam", "0.57", "26")]
     bad = cfg | {"backends": ["yade", "liggghts"], "backend_grids": {"liggghts": [{"theta": 40.0, "nu0": [0.62]}]}}
     try:
         wfutil.check_config(bad)

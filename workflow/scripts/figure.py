@@ -30,7 +30,7 @@ if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
     missing = ("OpenFOAM cross-check: openfoam is not among this config's backends (add it: "
                "backends: [yade, openfoam]; ~40x the LBM smoke cost, see cases/openfoam/README.md)")
     key = None
-elif fig in ("S1", "S2") and not wfutil.shared_grid(smk.config):
+elif fig in ("S1", "S2") and not wfutil.figure_runs(smk.config, fig):
     missing = ("backend comparison: no bed of the grid is run by more than one backend (list two in "
                "backends; backend_grids gives a cross-check backend a part of the grid)")
     key = None
