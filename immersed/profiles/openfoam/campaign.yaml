@@ -1,10 +1,11 @@
-# OpenFOAM-only parameters of the campaign profile (those of paper.yaml but cells_per_L). The physical parameters (rho_f, eta,
+# OpenFOAM-only parameters of the campaign profile (those of paper.yaml). The physical parameters (rho_f, eta,
 # rho_s, g, mu_s, kn, gamma_n, kt_over_kn, gamma_t, dt_dem, t_end, sample_*, H_f_extra_d)
 # are read from immersed/profiles/run/campaign.yaml: one source for every backend.
 tile: 1               # the periodic bed is tiled tile x tile in x, y (1: the bed itself)
-cells_per_L: 2        # fluid cells across one bed period L (x and y): 3 d cells on the paper beds (L = 6 d).
-                      # One cell across costs 4x per step (pairs referred across the cyclic faces); the two
-                      # are compared in docs/results-log.md (OpenFOAM at paper size)
+cells_per_L: 1        # fluid cells across one bed period L (x and y): one cell across, so that a grain crossing
+                      # x = 0/L or y = 0/L stays in its cell (two cells across is 4x cheaper per step, but each
+                      # grain crossing the face between them steps the solid fraction of both cells within one
+                      # step: cases/openfoam/README.md, 'Solid fraction steps')
 dz_d: 1.0             # fluid cell height / d_mean (z_top rounded up to whole cells)
 poisson: 0.3          # Poisson ratio: sets G* and so the (overlap-dependent) tangential stiffness
 mu_wall: 1.0          # friction of the flat floor under the base layer (> tan theta: no basal sliding)
