@@ -336,6 +336,38 @@ def time_dirs(case):
     return sorted(out)
 
 
+def run_watched(case, resume, limit, ell, poll_s=30.0):
+    """Run Allrun; every poll_s seconds read the grain velocities of the newest complete time
+    folder and stop the run (its process group) as soon as a grain runs away
+    (immersed/runaway.py), instead of letting a blown-up run go on to t_end.
+    Returns (exit status, None) or (None, (t, speed)) for a runaway."""
+    import os
+    import signal
+    import numpy as np
+    from immersed import foamio
+    proc = subprocess.Popen(["sh", str(case / "Allrun")] + (["-resume"] if resume else []), start_new_session=True)
+    seen = None
+    while True:
+        try:
+            return proc.wait(timeout=poll_s), None
+        except subprocess.TimeoutExpired:
+            pass
+        dirs = [d for d in time_dirs(case) if d[0] > 0]
+        for t, d in dirs[-2:-1]:                  # the newest folder may still be written
+            if t == seen:
+                continue
+            seen = t
+            try:
+                u = foamio.read_lagrangian_field(d / "lagrangian" / "kinematicCloud" / "U") * ell
+            except (OSError, ValueError):
+                continue
+            speed = np.sqrt((np.asarray(u, float) ** 2).sum(axis=1))
+            if not (speed <= limit).all():
+                os.killpg(proc.pid, signal.SIGTERM)
+                proc.wait()
+                return None, (t, float(np.nanmax(speed)) if np.isfinite(speed).any() else math.inf)
+
+
 def convert(case, P, grains, mesh, dt, gc, ell):
     """The case's time folders -> grains and fluid-profile frames of the raw schema."""
     import numpy as np
@@ -475,10 +507,16 @@ def main(argv=None):
           f"{n_end} steps of {dt} s, kappa {kappa:.3g}, {'resuming' if resume else 'from rest'}", flush=True)
     wall_file = case / "wall_s"                  # wall time of the earlier processes of this run
     wall_before = float(wall_file.read_text()) if resume and wall_file.exists() else 0.0
+    from immersed import runaway
+    limit = runaway.speed_limit(P["g"], mesh["z_top"])
     t0 = time.time()
-    rc = subprocess.call(["sh", str(case / "Allrun")] + (["-resume"] if resume else []))
+    rc, bad = run_watched(case, resume, limit, cp["length_unit_m"])
     wall = wall_before + time.time() - t0        # the whole run (a killed process's share is lost)
     wall_file.write_text(repr(wall))
+    if bad:
+        die(f"DPMFoam diverged: a grain moves at {bad[1]:.3g} m/s at t = {bad[0]:.6g} s, above the "
+            f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); stopped, nothing "
+            f"written, the case is kept in {case}")
     if rc != 0:
         log = case / "log.DPMFoam"
         tail = log.read_text()[-2000:] if log.exists() else ""
@@ -487,9 +525,7 @@ def main(argv=None):
     if abs(tlast - n_end * dt) > 0.5 * dt:
         die(f"DPMFoam stopped at t = {tlast} s before t_end = {n_end * dt} s; see {case}/log.DPMFoam")
     g, f = convert(case, P, grains, mesh, dt, body_force(P, theta), cp["length_unit_m"])
-    from immersed import runaway
-    limit = runaway.speed_limit(P["g"], mesh["z_top"])
-    bad = runaway.first_runaway(g, limit)
+    bad = runaway.first_runaway(g, limit)        # every sample, also those the watch skipped
     if bad:
         die(f"DPMFoam diverged: a grain moves at {bad[1]:.3g} m/s at t = {bad[0]:.6g} s, above the "
             f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); nothing written, "
