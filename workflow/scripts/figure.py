@@ -28,7 +28,8 @@ info = {"figure": fig, "caption": caption, "inputs": runs or data_inputs,
         "status": "ok", "reason": ""}
 if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
     missing = ("OpenFOAM cross-check: openfoam is not among this config's backends (add it: "
-               "backends: [yade, openfoam]; ~40x the LBM smoke cost, see cases/openfoam/README.md)")
+               "backends: [yade, openfoam]; ~40x the LBM smoke cost; at paper size DPMFoam v1912 blows up at "
+               "the first grain crossing a cell face, ~1-2 ms: cases/openfoam/README.md, 'Solid fraction steps')")
     key = None
 elif fig in ("S1", "S2") and not wfutil.figure_runs(smk.config, fig):
     missing = ("backend comparison: no bed of the grid is run by more than one backend (list two in "
