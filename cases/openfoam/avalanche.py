@@ -344,7 +344,7 @@ def run_watched(case, resume, limit, ell, poll_s=30.0):
     import os
     import signal
     import numpy as np
-    from immersed import foamio
+    from immersed import foamio, runaway
     proc = subprocess.Popen(["sh", str(case / "Allrun")] + (["-resume"] if resume else []), start_new_session=True)
     seen = None
     while True:
@@ -361,11 +361,11 @@ def run_watched(case, resume, limit, ell, poll_s=30.0):
                 u = foamio.read_lagrangian_field(d / "lagrangian" / "kinematicCloud" / "U") * ell
             except (OSError, ValueError):
                 continue
-            speed = np.sqrt((np.asarray(u, float) ** 2).sum(axis=1))
-            if not (speed <= limit).all():
+            fastest = runaway.runaway_speed(np.sqrt((np.asarray(u, float) ** 2).sum(axis=1)), limit)
+            if fastest is not None:
                 os.killpg(proc.pid, signal.SIGTERM)
                 proc.wait()
-                return None, (t, float(np.nanmax(speed)) if np.isfinite(speed).any() else math.inf)
+                return None, (t, fastest)
 
 
 def convert(case, P, grains, mesh, dt, gc, ell):
@@ -513,10 +513,13 @@ def main(argv=None):
     rc, bad = run_watched(case, resume, limit, cp["length_unit_m"])
     wall = wall_before + time.time() - t0        # the whole run (a killed process's share is lost)
     wall_file.write_text(repr(wall))
-    if bad:
+
+    def diverged(bad, what):
         die(f"DPMFoam diverged: a grain moves at {bad[1]:.3g} m/s at t = {bad[0]:.6g} s, above the "
-            f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); stopped, nothing "
-            f"written, the case is kept in {case}")
+            f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); {what}, the case "
+            f"is kept in {case}")
+    if bad:
+        diverged(bad, "stopped, nothing written")
     if rc != 0:
         log = case / "log.DPMFoam"
         tail = log.read_text()[-2000:] if log.exists() else ""
@@ -527,9 +530,7 @@ def main(argv=None):
     g, f = convert(case, P, grains, mesh, dt, body_force(P, theta), cp["length_unit_m"])
     bad = runaway.first_runaway(g, limit)        # every sample, also those the watch skipped
     if bad:
-        die(f"DPMFoam diverged: a grain moves at {bad[1]:.3g} m/s at t = {bad[0]:.6g} s, above the "
-            f"{limit:.3g} m/s that gravity can give in this cell (immersed/runaway.py); nothing written, "
-            f"the case is kept in {case}")
+        diverged(bad, "nothing written")
     bedio.write_table(out / "grains.parquet", g)
     bedio.write_table(out / "fluid_profiles.parquet", f)
     bedio.write_table(out / "contacts.parquet", empty_contacts())

@@ -41,3 +41,10 @@ def test_fixed_grains_and_nan_count():
     nan = table([(0.0, 0, 0.0, 0.0, 0.0, False), (0.1, 0, np.nan, 0.0, 0.0, False)])
     t, s = runaway.first_runaway(nan, 1.0)
     assert t == 0.1 and s == math.inf
+
+
+def test_runaway_speed_of_one_sample():
+    assert runaway.runaway_speed([0.2, 0.9], 1.0) is None
+    assert runaway.runaway_speed([0.2, 3.0, 1.5], 1.0) == 3.0
+    assert runaway.runaway_speed([0.2, np.nan], 1.0) == 0.2          # NaN runs away; largest finite speed
+    assert runaway.runaway_speed([np.nan], 1.0) == math.inf
