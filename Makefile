@@ -35,7 +35,7 @@ shell:
 bench-venv:
 	containers/host-deps
 	mkdir -p build && cp /etc/ssl/certs/ca-certificates.crt build/host-ca.crt
-	containers/run make bench-venv-inside
+	IMMERSED_NETWORK=1 containers/run make bench-venv-inside
 
 bench-venv-inside:
 	python3 -m venv --system-site-packages build/bench-venv
