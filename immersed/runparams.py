@@ -75,6 +75,8 @@ def load(profile, sets, die, extra=None, ranges=None):
         if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
                 and (v >= lo if incl else v > lo) and v <= hi):
             die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
+    if P.get("fluid", "lbm") not in ("lbm", "none"):
+        die(f"fluid = {P['fluid']} must be lbm (the LBM fluid) or none (a dry control)")
     if P["collision"] not in ("TRT", "BGK"):
         die(f"collision = {P['collision']} must be TRT or BGK")
     return P

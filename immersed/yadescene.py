@@ -111,3 +111,27 @@ def relax(g_mag, P, die, kn_from=None, tol=0.01, damping=0.4, stage_time=0.2, ch
     O.engines, O.dt = engines, dt
     O.resetTime()
     return steps, ub, stages
+
+
+class NoFluid:
+    """The fluid of a dry control run (run-profile key ``fluid: none``, cases/yade/avalanche.py):
+    no lattice and no hydrodynamic force, so the grains feel only their contacts and their
+    buoyant weight (Newton's gravity scaled by (rho_s - rho_f) / rho_s): the immersed run
+    without the fluid's drag and pore pressure. It answers the few questions the driver asks
+    of its fluid (sub-steps per DEM step, timers, the run.json numbers) with what a dry run
+    has: one DEM step per segment unit, no lattice, no Mach number."""
+    substeps = 1
+    dtLBM = None
+    tau = None
+    latticeSize = ()
+    maxMach = 0.0
+    timeFluid = 0.0
+    timeCoupling = 0.0
+    threads = 1
+    version = "none (dry control)"
+
+    def build(self):
+        pass
+
+    def startupLog(self):
+        return "fluid: none (dry control: buoyant weight, no drag, no pore pressure)"

@@ -65,6 +65,8 @@ from immersed import runparams  # noqa: E402  (CLI, profile + --set + ranges, sh
 
 args = runparams.avalanche_args(__doc__, None, die)
 P = runparams.load(args.profile, args.set, die)
+if P["fluid"] != "lbm":
+    die(f"fluid = {P['fluid']}: the dry control (fluid none) runs in YADE only (cases/yade/avalanche.py)")
 if not BIN.exists():
     die(f"no LIGGGHTS driver at {BIN} (build it: make build-inside)")
 

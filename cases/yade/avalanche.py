@@ -34,7 +34,12 @@ Before t = 0 the bed is relaxed dry and untilted under the run's contact law and
 buoyant weight (yadescene.relax: the preparation used softer contacts; a law more than 10x
 stiffer than the preparation's is reached in x10 stages, each relaxed), then all
 velocities are zeroed and the clock reset; a bed that does not come to rest stops the run
-(exit 2, one line) before anything is written. With --set pre_relax=false the bed starts
+(exit 2, one line) before anything is written. Dry control (--set fluid=none): the same run without the fluid: no LBMFluidEngine, the
+grains under their buoyant weight (gravity scaled by (rho_s - rho_f) / rho_s), the same
+relaxation, tilt, contact law, sampling, checkpoints and outputs (fluid_profiles.parquet
+empty), so postproc analyses it like an immersed run; run.json's derived block has no
+lattice numbers.
+With --set pre_relax=false the bed starts
 as given (it must already be at rest under this law: e.g. another run's t = 0 grains,
 cases/yade/bed_from_run.py --t 0 --keep-geometry).
 """
@@ -87,8 +92,9 @@ resume = args.resume and (ckpt / runident.STATE_FILE).exists()
 if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
-ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop", "LBMFluidEngine",
-           "NewtonIntegrator"]
+DRY = P["fluid"] == "none"    # dry control: no fluid engine, grains under their buoyant weight
+ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop",
+           *([] if DRY else ["LBMFluidEngine"]), "NewtonIntegrator"]
 FUNCTORS = (["Bo1_Sphere_Aabb"], ["Ig2_Sphere_Sphere_ScGeom"], ["Ip2_ViscElMat_ViscElMat_ViscElPhys"],
             ["Law2_ScGeom_ViscElPhys_Basic"])
 
@@ -111,6 +117,8 @@ def load_checked(scene_file, fluid_file, refuse):
            [type(f).__name__ for f in loop.physDispatcher.functors], [type(f).__name__ for f in loop.lawDispatcher.functors])
     if got != FUNCTORS:
         refuse(f"{scene_file.name} holds functors {got}, not the ones this script builds")
+    if DRY:
+        return
     fluid = O.engines[4]
     try:
         fluid.loadFluid(str(fluid_file))
@@ -121,7 +129,10 @@ def load_checked(scene_file, fluid_file, refuse):
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
     state = runident.read_state(ckpt, "avalanche.py", check=lambda s: (s["scene"], s["fluid"], int(s["parts"])))
-    scene_file, fluid_file, n_parts = ckpt / state["scene"], ckpt / state["fluid"], int(state["parts"])
+    scene_file, n_parts = ckpt / state["scene"], int(state["parts"])
+    fluid_file = None if DRY else ckpt / state["fluid"]
+    if DRY:
+        fluid = yadescene.NoFluid()
     load_checked(scene_file, fluid_file, lambda what: runident.unreadable_checkpoint("avalanche.py", ckpt, what))
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
         if int(part.name.split(".")[1]) >= n_parts:
@@ -135,16 +146,20 @@ else:
         relax_state = {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}
     else:
         relax_state = dict(runsetup.NO_PRE_RELAX)
-    fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
-                           rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
-                           interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"], top="pressure",
-                           buoyancy=True)
+    if DRY:
+        fluid = yadescene.NoFluid()
+    else:
+        fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
+                               rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
+                               interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"],
+                               top="pressure", buoyancy=True)
+    buoyant = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0   # the fluid engine adds -rho_f V g itself
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),
         *yadescene.contact_engines(),
-        fluid,
-        NewtonIntegrator(damping=0.0, gravity=gvec, label="newton"),
+        *([] if DRY else [fluid]),
+        NewtonIntegrator(damping=0.0, gravity=tuple(buoyant * c for c in gvec), label="newton"),
     ]
     O.dt = P["dt_dem"]
     state = {"parts": 0, "wall": 0.0, "relax": relax_state}
@@ -183,6 +198,8 @@ def sample_grains():
 
 
 def sample_fluid():
+    if DRY:
+        return
     p = fluid.profiles()
     n = len(p["z"])
     rows_f.append(np.column_stack([np.full(n, O.time), p["z"], p["p"], p["ux"], p["uy"], p["uz"], p["solidFraction"]]))
@@ -242,10 +259,12 @@ def checkpoint():
     old = (state.get("scene"), state.get("fluid"))
     write_parts()
     k = state["parts"]
-    fluid.saveFluid(str(ckpt / f"fluid.{k:05d}.lbm"))
+    fluid_name = None if DRY else f"fluid.{k:05d}.lbm"
+    if not DRY:
+        fluid.saveFluid(str(ckpt / fluid_name))
     O.save(str(ckpt / f".scene.{k:05d}.yade.gz"))
     os.replace(ckpt / f".scene.{k:05d}.yade.gz", ckpt / f"scene.{k:05d}.yade.gz")
-    state.update(scene=f"scene.{k:05d}.yade.gz", fluid=f"fluid.{k:05d}.lbm", wall=wall_before + time.time() - t_wall0,
+    state.update(scene=f"scene.{k:05d}.yade.gz", fluid=fluid_name, wall=wall_before + time.time() - t_wall0,
                  t=O.time, iter=O.iter)
     runident.commit_state(ckpt, state)                # the commit point
     for f in old:
@@ -255,7 +274,7 @@ def checkpoint():
 
 def reload():
     """Continue from the checkpoint just written, exactly as a resumed process does."""
-    load_checked(ckpt / state["scene"], ckpt / state["fluid"], die)
+    load_checked(ckpt / state["scene"], None if DRY else ckpt / state["fluid"], die)
     fluid.threads = int(P["threads"])
 
 

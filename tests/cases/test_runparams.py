@@ -24,6 +24,7 @@ def die(msg):
     ("eta=abc", "eta must be a number"),
     # a sampling interval of 1e300 s is finite but overflows the step count (OverflowError)
     ("sample_grains=1e300", r"sample_grains = 1e\+300 must be in \(0, 1000.0\]"),
+    ("fluid=dry", "fluid = dry must be lbm .* or none"),
 ])
 def test_bad_values_are_refused(kv, words):
     with pytest.raises(Died, match=words):

@@ -301,3 +301,59 @@ def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):
     """--set pre_relax=false: the grains at t = 0 are the bed's, exactly (the same t = 0 state
     for another backend, figure S1); by default the relaxation moved them."""
     check_pre_relax(run, bed, tmp_path, rtol=0)
+
+
+def test_dry_control(bed, tmp_path):
+    """--set fluid=none: the same run without the fluid. The outputs follow the raw schema
+    (fluid_profiles.parquet empty, with its columns), run.json says fluid none and has no
+    lattice numbers, the grains fall under their buoyant weight (gravity scaled by
+    (rho_s - rho_f) / rho_s: a missing scale shows in the fall of the bed's top grains), and a
+    dry run killed after a checkpoint and resumed equals the uninterrupted one bitwise."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    ck = ["--set", "fluid=none", "--set", "t_end=0.05", "--set", "checkpoint_every=0.002"]
+    p = run(bed, a, *ck)
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    r = json.loads((a / "run.json").read_text())
+    assert r["status"] == "done" and r["parameters"]["fluid"] == "none"
+    assert r["derived"]["dt_LBM"] is None and r["derived"]["substeps"] == 1 and r["derived"]["lattice"] == []
+    f = pd.read_parquet(a / "fluid_profiles.parquet")
+    assert len(f) == 0 and {"z", "p_f", "ux", "uy", "uz", "solid_fraction"} <= set(f.columns)
+    g = pd.read_parquet(a / "grains.parquet")
+    assert sorted(g.t.unique()) == pytest.approx([0.001 * k for k in range(51)], abs=1e-9)
+    # the lattice bed has 2 % gaps: started as given (no relaxation), every mobile grain is
+    # free over the first 0.1 ms, so its velocity is the buoyant gravity times t (slope pull
+    # and normal fall)
+    P = r["parameters"]
+    gb = P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"]
+    p2 = run(bed, tmp_path / "early", *ck[:2], "--set", "t_end=1e-4", "--set", "sample_grains=1e-4",
+             "--set", "pre_relax=false")
+    assert p2.returncode == 0, p2.stderr[-2000:]
+    e = pd.read_parquet(tmp_path / "early" / "grains.parquet")
+    top = e[(~e.fixed) & (e.t.round(7) == 1e-4)]
+    assert top.vx.to_numpy() == pytest.approx(gb * 0.438371 * 1e-4, rel=0.02)    # sin 26 deg
+    assert top.vz.to_numpy() == pytest.approx(-gb * 0.898794 * 1e-4, rel=0.02)   # cos 26 deg
+    # killed as soon as its first checkpoint is committed, then resumed
+    cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
+           str(b), *ck]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    for _ in range(1200):
+        if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
+            break
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    assert (b / "checkpoint" / "state.json").exists() and not (b / "run.json").exists(), "no kill between checkpoints"
+    assert json.loads((b / "checkpoint" / "state.json").read_text())["fluid"] is None
+    p = run(bed, b, *ck, "--resume")
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert raw_differences(a, b, ()) == {}
+
+
+def test_dry_control_is_yade_only(bed, tmp_path):
+    """The LIGGGHTS driver refuses fluid=none with one line (the dry control is a YADE run)."""
+    p = subprocess.run(["python3", str(REPO / "cases" / "liggghts" / "avalanche.py"), "--bed", str(bed), "--profile",
+                        "smoke", "--theta", "26", "--out", str(tmp_path / "l"), "--set", "fluid=none"],
+                       capture_output=True, text=True, timeout=120)
+    errs = [l for l in p.stderr.splitlines() if "error" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "fluid" in errs[0] and "YADE only" in errs[0], p.stderr
+    assert not (tmp_path / "l" / "run.json").exists()
