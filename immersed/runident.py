@@ -32,7 +32,7 @@ from immersed.rawschema import RAW_FILES   # re-exported: the run contract
 
 __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write_identity", "differences",
            "refuse_mismatch", "unreadable_checkpoint", "clear_stale_outputs", "lock_folder", "open_run_folder",
-           "STATE_FILE", "commit_state", "read_state"]
+           "STATE_FILE", "commit_state", "read_state", "confined", "manifest", "verify_manifest"]
 
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
 # parameters added to the run profiles after checkpoints were written: an identity without
@@ -146,25 +146,96 @@ def open_run_folder(out: Path, ckpt: Path, ident: dict, resume: bool, die, prog:
 
 
 STATE_FILE = "state.json"   # written last, atomically: the commit point of a checkpoint
+MANIFEST = "manifest"        # state.json's list of every file of the checkpoint: {name: {size, sha256}}
 
 
-def commit_state(ckpt: Path, state: dict) -> None:
-    """Commit a checkpoint: write ckpt/state.json atomically, after every file it names."""
+def _digest(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 22), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def confined(base: Path, name) -> Path:
+    """base / name for a file name of a checkpoint, or ValueError when the name is not a plain
+    relative path that stays inside `base` (absolute, '..', a symbolic link anywhere on the way,
+    or not a string)."""
+    if not isinstance(name, str) or not name or name.startswith("/") or "\\" in name:
+        raise ValueError(f"file name {name!r} is not a relative path inside the checkpoint")
+    parts = Path(name).parts
+    if any(p in ("..", ".") for p in parts):
+        raise ValueError(f"file name {name!r} leaves the checkpoint folder")
+    path, cur = Path(base) / name, Path(base)
+    for p in parts:
+        cur = cur / p
+        if cur.is_symlink():
+            raise ValueError(f"file name {name!r} goes through a symbolic link")
+    return path
+
+
+def manifest(base: Path, names, known: dict | None = None) -> dict:
+    """{name: {"size", "mtime_ns", "sha256"}} of the files `names` (relative to `base`). An
+    entry of `known` (the previous checkpoint's manifest) whose file has the same size and
+    modification time is taken over without reading the file again (sample files written in
+    earlier segments)."""
+    out = {}
+    for n in sorted(set(names)):
+        f = confined(base, n)
+        st = f.stat()
+        old = (known or {}).get(n)
+        if isinstance(old, dict) and old.get("size") == st.st_size and old.get("mtime_ns") == st.st_mtime_ns:
+            out[n] = old
+        else:
+            out[n] = {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "sha256": _digest(f)}
+    return out
+
+
+def commit_state(ckpt: Path, state: dict, files=(), base: Path | None = None) -> None:
+    """Commit a checkpoint: write ckpt/state.json atomically, after every file it names. Its
+    manifest lists `files` (names relative to `base`, default the checkpoint folder) and the
+    checkpoint's identity.json, each with its size and SHA-256: read_state accepts the state
+    only when every listed file is there, unchanged, inside `base`."""
     from immersed import bedio
-    bedio.write_json(Path(ckpt) / STATE_FILE, state)
+    ckpt = Path(ckpt)
+    base = Path(base) if base is not None else ckpt
+    ident = str((ckpt / IDENTITY_FILE).relative_to(base))
+    state[MANIFEST] = manifest(base, [*files, ident], state.get(MANIFEST))
+    bedio.write_json(ckpt / STATE_FILE, state)
 
 
-def read_state(ckpt: Path, prog: str, check=None) -> dict:
+def verify_manifest(state: dict, base: Path) -> None:
+    """ValueError naming the first file of the state's manifest that is missing, outside
+    `base`, of another size or another checksum."""
+    man = state.get(MANIFEST)
+    if not isinstance(man, dict) or not man:
+        raise ValueError("no manifest (written by an older version?)")
+    for name, want in sorted(man.items()):
+        f = confined(base, name)
+        if not f.is_file():
+            raise ValueError(f"{name} is missing")
+        if not isinstance(want, dict) or f.stat().st_size != want.get("size"):
+            raise ValueError(f"{name} has {f.stat().st_size} bytes, the manifest says {want.get('size') if isinstance(want, dict) else want}")
+        if _digest(f) != want.get("sha256"):
+            raise ValueError(f"{name} does not match its checksum (changed or damaged)")
+
+
+def read_state(ckpt: Path, prog: str, check=None, base: Path | None = None) -> dict:
     """The committed state of a checkpoint; a missing, unreadable or inconsistent state.json
-    (`check(state)` raising ValueError) ends the run with one line and exit 65
-    (unreadable_checkpoint)."""
+    (`check(state)` raising ValueError), or a manifest that the files do not match
+    (verify_manifest: every file present, inside the folder, of its size and checksum, the
+    identity included), ends the run with one line and exit 65 (unreadable_checkpoint),
+    before anything is loaded or touched."""
+    ckpt = Path(ckpt)
     try:
-        state = json.loads((Path(ckpt) / STATE_FILE).read_text())
+        if ckpt.is_symlink():
+            raise ValueError("the checkpoint folder is a symbolic link")
+        state = json.loads((ckpt / STATE_FILE).read_text())
         if not isinstance(state, dict):
             raise ValueError("not a JSON object")
+        verify_manifest(state, Path(base) if base is not None else ckpt)
         if check is not None:
             check(state)
         return state
     except (OSError, ValueError, KeyError, TypeError) as e:
-        unreadable_checkpoint(prog, Path(ckpt), f"{STATE_FILE}: {e}")
-
+        unreadable_checkpoint(prog, ckpt, f"{STATE_FILE}: {e}")

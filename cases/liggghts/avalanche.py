@@ -132,18 +132,33 @@ ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
 state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
          "max_mach": 0.0} | ({} if P["pre_relax"] else {"relax": dict(runsetup.NO_PRE_RELAX)})
-if resume:
-    def _check(s):
-        if not (isinstance(s.get("step"), int) and s["step"] >= 0):
-            raise ValueError("no whole step count")
-        if s["step"] > 0 and not (ckpt / f"restart.{s['step']}").exists():
-            raise ValueError(f"restart.{s['step']} is missing")
-    state = runident.read_state(ckpt, "avalanche.py", check=_check)
-
-
 def sample_step(path):
     m = re.search(r"\.(\d+)\.(dump|txt)$", path)
     return int(m.group(1)) if m else -1
+
+
+def checkpoint_files(N):
+    """The files of the checkpoint at DEM step N, relative to the run folder (the manifest's
+    base): the restart and fluid files, the bed data file and every sample written before N
+    (grain and contact dumps of steps < N, the fluid profiles of the segments before N; the
+    dumps of step N are written again by the next segment)."""
+    samples = [f for f in glob.glob(str(work / "samples" / "*.dump")) if sample_step(f) < N]
+    samples += [f for f in glob.glob(str(work / "samples" / "fluid.*.txt")) if sample_step(f) < N]
+    return [f"checkpoint/restart.{N}", f"checkpoint/fluid.{N}.lbm", "work/bed.data",
+            *(str(Path(f).relative_to(out)) for f in samples)]
+
+
+if resume:
+    def _check(s):
+        if not (isinstance(s.get("step"), int) and s["step"] > 0):
+            raise ValueError("no whole step count")
+        for f in (f"checkpoint/restart.{s['step']}", f"checkpoint/fluid.{s['step']}.lbm"):
+            if f not in s[runident.MANIFEST]:
+                raise ValueError(f"the manifest does not list {f}")
+    state = runident.read_state(ckpt, "avalanche.py", check=_check, base=out)
+    if state["step"] > n_end:
+        die(f"--resume: t_end = {P['t_end']:g} s is before the checkpoint's t = {state['step'] * dt:.6g} s "
+            f"(continue to a later t_end; the finished part is in {ckpt})")
 
 
 if resume:   # samples written after the committed checkpoint belong to the lost segment
@@ -325,7 +340,7 @@ while state["step"] < n_end:
     state["segments"] += 1
     state["step"] = n0 + n
     if not last:
-        runident.commit_state(ckpt, state)                  # the commit point
+        runident.commit_state(ckpt, state, checkpoint_files(state["step"]), base=out)   # the commit point
         for f in glob.glob(str(ckpt / "restart.*")) + glob.glob(str(ckpt / "fluid.*.lbm")):
             if int(re.search(r"\.(\d+)(\.lbm)?$", f).group(1)) < state["step"]:
                 os.unlink(f)

@@ -117,18 +117,51 @@ def load_checked(scene_file, fluid_file, refuse):
            [type(f).__name__ for f in loop.physDispatcher.functors], [type(f).__name__ for f in loop.lawDispatcher.functors])
     if got != FUNCTORS:
         refuse(f"{scene_file.name} holds functors {got}, not the ones this script builds")
+    # the scene must be the run its identity names (identity.json is checksummed in the
+    # manifest; this catches a state whose manifest was rewritten with it)
+    g = O.engines[-1].gravity
+    scale = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0
+    th_scene = math.degrees(math.atan2(g[0], -g[2]))
+    if abs(th_scene - args.theta) > 1e-6 or abs(g.norm() - scale * P["g"]) > 1e-9 * P["g"]:
+        refuse(f"{scene_file.name} is tilted {th_scene:.6g} deg under |g| {g.norm():.6g} m/s2, the run "
+               f"{args.theta:g} deg under {scale * P['g']:.6g}")
+    if abs(O.materials[0].kn - 2 * P["kn"]) > 1e-9 * P["kn"]:
+        refuse(f"{scene_file.name} has contact stiffness kn {O.materials[0].kn / 2:.6g} N/m, the run {P['kn']:.6g}")
     if DRY:
         return
     fluid = O.engines[4]
+    if abs(fluid.eta - P["eta"]) > 1e-12 * P["eta"]:
+        refuse(f"{scene_file.name} holds a fluid of eta {fluid.eta:.6g} Pa s, the run {P['eta']:.6g}")
     try:
         fluid.loadFluid(str(fluid_file))
     except Exception as e:  # noqa: BLE001
         refuse(f"{fluid_file.name}: {str(e).splitlines()[0] if str(e) else type(e).__name__}")
 
 
+PART_TABLES = ("grains", "fluid", "contacts")
+
+
+def part_names(n):
+    """The sample part files of a checkpoint with n parts (relative to the checkpoint folder)."""
+    return [f"parts/{t}.{k:05d}.parquet" for k in range(n) for t in PART_TABLES]
+
+
+def check_state(s):
+    """ValueError unless state.json's files are its manifest's: the scene, the fluid file
+    (none in a dry run) and exactly the sample parts it counts."""
+    man, n = s[runident.MANIFEST], int(s["parts"])
+    want = {s["scene"], *([] if DRY else [s["fluid"]]), *part_names(n), runident.IDENTITY_FILE}
+    if set(man) != want:
+        raise ValueError(f"the manifest lists {sorted(set(man) - want)[:3]} beyond / lacks "
+                         f"{sorted(want - set(man))[:3]} of the {n} parts, scene and fluid file the state names")
+
+
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
-    state = runident.read_state(ckpt, "avalanche.py", check=lambda s: (s["scene"], s["fluid"], int(s["parts"])))
+    state = runident.read_state(ckpt, "avalanche.py", check=check_state)
+    if P["t_end"] < float(state["t"]) - 0.5 * P["dt_dem"]:
+        die(f"--resume: t_end = {P['t_end']:g} s is before the checkpoint's t = {float(state['t']):.6g} s "
+            f"(continue to a later t_end; the finished part is in {ckpt})")
     scene_file, n_parts = ckpt / state["scene"], int(state["parts"])
     fluid_file = None if DRY else ckpt / state["fluid"]
     if DRY:
@@ -266,7 +299,8 @@ def checkpoint():
     os.replace(ckpt / f".scene.{k:05d}.yade.gz", ckpt / f"scene.{k:05d}.yade.gz")
     state.update(scene=f"scene.{k:05d}.yade.gz", fluid=fluid_name, wall=wall_before + time.time() - t_wall0,
                  t=O.time, iter=O.iter)
-    runident.commit_state(ckpt, state)                # the commit point
+    runident.commit_state(ckpt, state, [state["scene"], *([fluid_name] if fluid_name else []),
+                                        *part_names(state["parts"])])   # the commit point
     for f in old:
         if f:
             (ckpt / f).unlink(missing_ok=True)

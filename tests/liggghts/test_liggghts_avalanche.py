@@ -176,3 +176,38 @@ def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):  # noqa: F811
     off, on = _yade_case_test().check_pre_relax(run, bed, tmp_path, rtol=1e-11)
     assert "relaxloop" not in (off / "work" / "in.seg0").read_text()
     assert "relaxloop" in (on / "work" / "in.seg0").read_text()
+
+
+def test_damaged_restart_refused(bed, tmp_path):  # noqa: F811
+    """The LIGGGHTS restart and fluid files and the samples so far are in the checkpoint's
+    manifest (immersed/runident.py): a restart file truncated or with one byte flipped is
+    refused before LIGGGHTS reads it, with one line and exit 65 (a truncated one used to exit
+    1, which the workflow retried forever; a flipped byte was resumed on another trajectory)."""
+    import shutil
+    out = tmp_path / "run"
+    ck = ["--set", "t_end=0.004", "--set", "checkpoint_every=0.00138"]
+    p = run(bed, out, *ck)
+    assert p.returncode == 0, p.stderr[-2000:]
+    state = json.loads((out / "checkpoint" / "state.json").read_text())
+    restart = out / "checkpoint" / f"restart.{state['step']}"
+    assert f"checkpoint/restart.{state['step']}" in state["manifest"]
+    assert any(n.startswith("work/samples/") for n in state["manifest"])
+    good = restart.read_bytes()
+    (out / "run.json").unlink()
+    for damage, words in ((good[: len(good) // 2], "bytes"), (good[:100] + bytes([good[100] ^ 1]) + good[101:],
+                                                                "checksum")):
+        restart.write_bytes(damage)
+        p = run(bed, out, "--set", "t_end=0.006", "--set", "checkpoint_every=0.00138", "--resume")
+        errs = [l for l in p.stderr.splitlines() if "error:" in l]
+        assert p.returncode == 65 and len(errs) == 1 and restart.name in errs[0] and words in errs[0], p.stderr[-2000:]
+    restart.write_bytes(good)
+    # a deleted grain sample of an earlier segment is refused too
+    sample = out / sorted(n for n in state["manifest"] if n.endswith(".dump"))[0]
+    keep = sample.read_bytes()
+    sample.unlink()
+    p = run(bed, out, "--set", "t_end=0.006", "--set", "checkpoint_every=0.00138", "--resume")
+    assert p.returncode == 65 and "is missing" in p.stderr, p.stderr[-2000:]
+    sample.write_bytes(keep)
+    p = run(bed, out, "--set", "t_end=0.006", "--set", "checkpoint_every=0.00138", "--resume")
+    assert p.returncode == 0, p.stderr[-2000:]
+    shutil.rmtree(out)

@@ -238,7 +238,13 @@ def test_damaged_or_planted_checkpoint_refused(bed, tmp_path):
                      f"O.save({str(scene)!r})\n")
     q = subprocess.run(["yade", "-n", "-x", str(plant)], capture_output=True, text=True, timeout=300)
     assert q.returncode == 0, q.stderr[-2000:]
+    refused(state["scene"])                         # the manifest (runident.commit_state) sees it
+    # ... and with the manifest rewritten to the planted scene, the engine check does
+    from immersed import runident
+    planted = dict(state, manifest=state["manifest"] | runident.manifest(ckpt, [state["scene"]]))
+    (ckpt / "state.json").write_text(json.dumps(planted))
     refused("not the ones this script builds")
+    (ckpt / "state.json").write_text(json.dumps(state))
     assert not marker.exists()
     # the intact checkpoint still resumes
     scene.write_bytes(good)
