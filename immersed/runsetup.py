@@ -26,11 +26,54 @@ def read_bed_checked(path, die):
     return bed, meta
 
 
+# The largest overlap accepted between two grains (mobile or base), as a fraction of the
+# smaller radius. Prepared beds hold <= 0.001 (their preparation's soft contacts under the
+# buoyant weight; records/paper/beds_*); 0.05 is 50 times that. A deeper overlap is not a
+# state at rest: the run's contact law throws the pair apart at t = 0.
+OVERLAP_MAX = 0.05
+# The bed json's d_mean must be the mean diameter of its mobile grains within this fraction
+# (a sample of ~1000 grains of the paper's distribution has its mean within 0.3 % of the
+# nominal one); the lattice spacing is d_mean / d_over_dx, so a wrong d_mean is a wrong
+# resolution. d_min / d_max, when given, must bound every mobile diameter (to 1e-9 relative).
+D_MEAN_TOL = 0.05
+# nu at t = 0 (after the pre-relaxation) may differ from the bed's nu_0 by at most this
+# (a quarter of the grid's spacing in nu_0, 0.01); the relaxation of a prepared bed moves it
+# by ~1e-4.
+NU_START_TOL = 0.0025
+
+
+def check_sizes(bed, meta, die):
+    """d_mean (and d_min, d_max when given) of the json against the grains: finite, > 0, the
+    mean mobile diameter within D_MEAN_TOL, every mobile diameter within [d_min, d_max]."""
+    import math
+    dm = meta.get("d_mean")
+    if not (isinstance(dm, (int, float)) and math.isfinite(dm) and dm > 0):
+        die(f"bed: d_mean = {dm} must be a finite diameter > 0 [m]")
+    mob = bed[~bed.fixed] if (~bed.fixed).any() else bed
+    d = 2.0 * mob.r.to_numpy()
+    if abs(d.mean() / dm - 1.0) > D_MEAN_TOL:
+        die(f"bed: d_mean = {dm:.6g} m but the mobile grains' mean diameter is {d.mean():.6g} m (allowed: within "
+            f"{100 * D_MEAN_TOL:g} %; the lattice spacing is d_mean / d_over_dx)")
+    for key, bad, word in (("d_min", d.min() < (meta.get("d_min") or 0) * (1 - 1e-9), "smallest"),
+                           ("d_max", d.max() > (meta.get("d_max") or math.inf) * (1 + 1e-9), "largest")):
+        if meta.get(key) is not None and bad:
+            die(f"bed: {key} = {meta[key]:.6g} m but the {word} mobile grain has d = "
+                f"{(d.min() if key == 'd_min' else d.max()):.6g} m")
+
+
+def check_start(nu_start, meta, die):
+    """nu of the bed at t = 0 (after the pre-relaxation) against the bed's nu_0 (NU_START_TOL)."""
+    if not abs(nu_start - float(meta["nu_0"])) <= NU_START_TOL:
+        die(f"the bed at t = 0 (after the pre-relaxation) fills nu = {nu_start:.4f} of its slab, its json says "
+            f"nu_0 = {float(meta['nu_0']):.4f} (allowed: within {NU_START_TOL}; grains thrown out of the slab?)")
+
+
 def load_bed(path, die):
-    """(grains, meta) of a bed file, checked: read_bed_checked, then no grain overlapping the
-    base or another grain by more than a radius, and nu_0 that of the grains
-    (bedio.check_nu_0)."""
+    """(grains, meta) of a bed file, checked: read_bed_checked, d_mean / d_min / d_max against
+    the grains (check_sizes), no pair overlapping by more than OVERLAP_MAX of the smaller
+    radius (check_overlaps), and nu_0 that of the grains (bedio.check_nu_0)."""
     bed, meta = read_bed_checked(path, die)
+    check_sizes(bed, meta, die)
     check_overlaps(bed, meta, die)
     try:
         bedio.check_nu_0(bed, meta)
@@ -48,32 +91,31 @@ def _distances(A, B, meta):
 
 
 def check_overlaps(bed, meta, die):
-    """Grains overlapping the base by more than a radius: a mobile centre below the floor,
-    or inside a fixed grain (periodic in x, y). Calls die(message) on the first one."""
+    """Grains overlapping the floor by more than a radius (a mobile centre below z = 0), or
+    a mobile grain overlapping a base grain or another mobile grain by more than OVERLAP_MAX
+    of the smaller radius (periodic in x, y). Calls die(message) on the first one."""
     mob, fix = bed[~bed.fixed], bed[bed.fixed]
     if (mob.z < 0).any():
         i = mob.index[np.argmin(mob.z.to_numpy())]
         die(f"grain {int(bed.id[i])} overlaps the base by more than its radius (centre z = {bed.z[i]:.3g} m < 0)")
-    if len(fix) and len(mob):
-        dist = _distances(mob[["x", "y", "z"]].to_numpy(), fix[["x", "y", "z"]].to_numpy(), meta)
-        bad = np.argwhere(dist < fix.r.to_numpy()[None, :])
-        if len(bad):
-            m_, f_ = bad[0]
-            die(f"grain {int(mob.id.iloc[m_])} overlaps base grain {int(fix.id.iloc[f_])} by more than a radius "
-                f"(centre distance {dist[m_, f_]:.3g} m < {fix.r.iloc[f_]:.3g} m)")
-    # mobile pairs overlapping by more than the smaller radius (centre distance < larger
-    # radius): no prepared bed has them (its overlaps are ~1e-4 d); YADE would start with
-    # forces ~ kn r and blow the bed apart, or its collider abort
     X, R = mob[["x", "y", "z"]].to_numpy(), mob.r.to_numpy()
-    for lo in range(0, len(X), 256):
-        dist = _distances(X[lo:lo + 256], X, meta)
-        rows = np.arange(lo, min(lo + 256, len(X)))
-        dist[rows - lo, rows] = np.inf
-        bad = np.argwhere(dist < np.maximum(R[lo:lo + 256, None], R[None, :]))
-        if len(bad):
-            i, j = bad[0][0] + lo, bad[0][1]
-            die(f"grains {int(mob.id.iloc[i])} and {int(mob.id.iloc[j])} overlap by more than the smaller radius "
-                f"(centre distance {dist[i - lo, j]:.3g} m < {max(R[i], R[j]):.3g} m): not a prepared bed")
+    for other, Ro, what in ((fix, fix.r.to_numpy(), "base grain"), (mob, R, "grain")):
+        if not len(other) or not len(mob):
+            continue
+        Y = other[["x", "y", "z"]].to_numpy()
+        for lo in range(0, len(X), 256):
+            dist = _distances(X[lo:lo + 256], Y, meta)
+            if other is mob:
+                rows = np.arange(lo, min(lo + 256, len(X)))
+                dist[rows - lo, rows] = np.inf
+            r1, r2 = R[lo:lo + 256, None], Ro[None, :]
+            frac = (r1 + r2 - dist) / np.minimum(r1, r2)
+            bad = np.argwhere(frac > OVERLAP_MAX)
+            if len(bad):
+                i, j = bad[0][0], bad[0][1]
+                die(f"grain {int(mob.id.iloc[i + lo])} and {what} {int(other.id.iloc[j])} overlap by "
+                    f"{100 * frac[i, j]:.3g} % of the smaller radius (allowed: {100 * OVERLAP_MAX:g} %; "
+                    f"prepared beds hold <= 0.1 %): not a bed at rest")
 
 
 def check_time_step(bed, P, die):
@@ -86,6 +128,32 @@ def check_time_step(bed, P, die):
     if P["dt_dem"] > t_c / 10.0:
         die(f"dt_dem = {P['dt_dem']:.3g} s is too long for kn = {P['kn']:.3g} N/m: allowed <= t_c/10 = "
             f"{t_c / 10:.3g} s (t_c = pi sqrt(m_min/(2 kn)) = {t_c:.3g} s, lightest grain {m_min:.3g} kg)")
+
+
+MACH_SPEED = 10.0       # c_s >= MACH_SPEED sqrt(g d): the grain-scale speed sqrt(g d) at Mach <= 0.1
+DRAG_STEPS = 10.0       # dt_LBM <= t_p / DRAG_STEPS, t_p = rho_s d^2 / (18 eta) the grains' drag response time
+
+
+def check_coupling(meta, P, die):
+    """The lattice velocity c = dx / dt_LBM must give a fluid that (1) resolves the grains'
+    drag response, dt_LBM <= t_p / 10 with t_p = rho_s d^2 / (18 eta) (Stokes' relaxation time
+    of a grain); (2) stays weakly compressible at the grain-scale speed, c_s = c / sqrt(3) >=
+    10 sqrt(g d) (Mach <= 0.1 at sqrt(g d)); (3) steps no faster than the DEM, dt_LBM >= dt_dem
+    (a shorter fluid step cannot be sub-cycled: the coupling would cap c silently). Calls
+    die(one line naming lattice_velocity and its allowed range)."""
+    import math
+    if P.get("fluid", "lbm") == "none":
+        return
+    d = meta["d_mean"]
+    dx = d / P["d_over_dx"]
+    t_p = P["rho_s"] * d * d / (18.0 * P["eta"])
+    c_min = max(MACH_SPEED * math.sqrt(3.0 * P["g"] * d), dx * DRAG_STEPS / t_p)
+    c_max = dx / P["dt_dem"]
+    c = P["lattice_velocity"]
+    if not c_min <= c <= c_max:
+        die(f"lattice_velocity = {c:g} m/s must be in [{c_min:.3g}, {c_max:.3g}] m/s for this bed and profile "
+            f"(low end: Mach <= 0.1 at sqrt(g d) and dt_LBM <= t_p / {DRAG_STEPS:g}, t_p = rho_s d^2 / (18 eta) = "
+            f"{t_p:.3g} s; high end: dt_LBM = dx / c >= dt_dem = {P['dt_dem']:g} s)")
 
 
 def run_geometry(meta, P, theta_deg):

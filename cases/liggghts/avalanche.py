@@ -79,6 +79,7 @@ from immersed import runsetup  # noqa: E402  (bed checks shared with the YADE ca
 bed, meta = runsetup.load_bed(args.bed, die)
 runsetup.check_time_step(bed, P, die)
 
+runsetup.check_coupling(meta, P, die)
 G = runsetup.run_geometry(meta, P, args.theta)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]

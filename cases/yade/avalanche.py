@@ -70,6 +70,7 @@ from immersed import runsetup, yadescene
 bed, meta = runsetup.load_bed(args.bed, die)
 runsetup.check_time_step(bed, P, die)
 
+runsetup.check_coupling(meta, P, die)
 G = runsetup.run_geometry(meta, P, args.theta)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
@@ -179,6 +180,11 @@ else:
         relax_state = {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}
     else:
         relax_state = dict(runsetup.NO_PRE_RELAX)
+    mob0 = [b for b in O.bodies if b.dynamic]
+    relax_state["nu_start"] = bedio.slab_packing_fraction(
+        np.array([b.state.pos[2] for b in mob0]), np.array([b.shape.radius for b in mob0]), meta["L_x"], meta["L_y"],
+        meta["z_base"], meta["z_base"] + meta["H_s"])
+    runsetup.check_start(relax_state["nu_start"], meta, die)   # before anything is written
     if DRY:
         fluid = yadescene.NoFluid()
     else:
@@ -358,7 +364,8 @@ def run_inputs(status):
     return runjson.make(
         status, "yade", args.profile, args.bed, args.theta, nu0, meta | {"d_mean": d_mean}, P, gvec, P["t_end"],
         derived={"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
-                    "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx, "z_top_fluid": z_top,
+                    "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx,
+                    "d_over_dx_grains": 2 * float(bed.r[~bed.fixed].mean()) / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
                     "pre_relaxation": {"note": "dry, untilted, buoyant weight, run contact law (immersed/"
                                        "yadescene.py relax); then all velocities zeroed and t = 0", **state["relax"]}},

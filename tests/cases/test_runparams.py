@@ -47,3 +47,38 @@ def test_range_refuses_inf_in_a_profile_value(tmp_path, monkeypatch):
     monkeypatch.setattr(runparams, "RUN_PROFILES", tmp_path)
     with pytest.raises(Died, match=r"kn = inf must be in"):
         runparams.load("inf", [], die)
+
+
+def test_start_packing_checked_against_nu_0():
+    """runsetup.check_start: nu at t = 0 within NU_START_TOL of the bed's nu_0 (a relaxation that
+    threw grains out of the slab started at nu 0.597 for a bed of nu_0 0.618)."""
+    from immersed import runsetup
+    runsetup.check_start(0.6181, {"nu_0": 0.618}, die)
+    with pytest.raises(Died, match=r"fills nu = 0.5970 .* nu_0 = 0.6180 \(allowed: within 0.0025"):
+        runsetup.check_start(0.597, {"nu_0": 0.618}, die)
+
+
+def test_lattice_velocity_range_follows_the_physics():
+    """The bounds of check_coupling at the campaign profile on the paper's grains (d 0.69 mm):
+    c_s >= 10 sqrt(g d), dt_LBM <= t_p / 10, dt_LBM >= dt_dem."""
+    import math
+    from immersed import runsetup
+    P = runparams.load("campaign", [], die)
+    meta = {"d_mean": 6.9e-4}
+    runsetup.check_coupling(meta, P, die)                     # c = 6 m/s
+    lo = 10 * math.sqrt(3 * 9.81 * 6.9e-4)
+    hi = 6.9e-5 / 1e-6
+    for c in (0.99 * lo, 1.01 * hi):
+        with pytest.raises(Died, match="lattice_velocity"):
+            runsetup.check_coupling(meta, dict(P, lattice_velocity=c), die)
+    for c in (1.01 * lo, 0.99 * hi):
+        runsetup.check_coupling(meta, dict(P, lattice_velocity=c), die)
+    # in a fluid 400x more viscous (eta 1 Pa s) the drag time sets the low end, 10 dx / t_p with
+    # t_p = rho_s d^2 / (18 eta) = 6.9e-5 s: about 10 m/s, above the Mach bound
+    eta = 1.0
+    t_p = 2600 * 6.9e-4 ** 2 / (18 * eta)
+    assert 10 * 6.9e-5 / t_p > 1.1 * lo
+    with pytest.raises(Died, match="lattice_velocity = 6 m/s"):
+        runsetup.check_coupling(meta, dict(P, eta=eta), die)
+    runsetup.check_coupling(meta, dict(P, eta=eta, lattice_velocity=1.01 * 10 * 6.9e-5 / t_p), die)
+    runsetup.check_coupling(meta, dict(P, fluid="none", lattice_velocity=1e-6), die)   # dry: no lattice

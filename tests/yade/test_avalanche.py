@@ -142,6 +142,11 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     (["--profile", "huge"], "--profile"),
     # 3 steps per contact instead of >= 10: the contacts would not be resolved
     (["--set", "dt_dem=4e-6"], "dt_dem = 4e-06 s is too long for kn = 1e+04 N/m: allowed <= t_c/10"),
+    # a fluid step of 69 s (69 million DEM steps: the fluid never stepped) and one shorter
+    # than the DEM step (was capped silently at 69 m/s)
+    (["--set", "lattice_velocity=1e-6"], "lattice_velocity = 1e-06 m/s must be in [1.43, 69] m/s"),
+    (["--set", "lattice_velocity=1e6"], "lattice_velocity = 1e+06 m/s must be in [1.43, 69] m/s"),
+    (["--set", "lattice_velocity=1.2"], "Mach <= 0.1"),
 ])
 def test_bad_inputs(bed, tmp_path, extra, message):
     out = tmp_path / "run"
@@ -167,7 +172,7 @@ def test_missing_bed_and_overlap(bed, tmp_path):
     meta = dict(meta)
     bedio.write_bed(tmp_path, "bad", g, meta)
     p = run(tmp_path / "bad.parquet", tmp_path / "run2")
-    assert p.returncode != 0 and "overlaps base grain" in p.stderr, p.stderr[-1500:]
+    assert p.returncode != 0 and "and base grain" in p.stderr and "of the smaller radius" in p.stderr, p.stderr[-1500:]
     assert not (tmp_path / "run2").exists()
 
 
@@ -183,8 +188,40 @@ def test_heavily_overlapping_grains_refused(bed, tmp_path):
     bedio.write_bed(tmp_path, "bad", g, dict(meta))
     p = run(tmp_path / "bad.parquet", tmp_path / "run")
     errs = [l for l in p.stderr.splitlines() if "error:" in l]
-    assert p.returncode != 0 and len(errs) == 1 and "overlap by more than the smaller radius" in errs[0], p.stderr[-1500:]
+    assert p.returncode != 0 and len(errs) == 1 and "of the smaller radius (allowed: 5 %" in errs[0], p.stderr[-1500:]
     assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("what", ["overlap 10 %", "overlap 98 %", "d_mean x2", "d_mean /2", "d_mean 0", "d_min"])
+def test_bed_metadata_checked_against_its_grains(bed, tmp_path, what):
+    """The json's d_mean (which sets the lattice spacing), d_min and d_max are checked against
+    the grains, and overlaps above OVERLAP_MAX (5 %) of the smaller radius are refused: one
+    line, nothing written (a d_mean twice the grains' ran at d/dx 5 recorded as 10; a 98 %
+    overlap was accepted and threw grains out of the bed)."""
+    from immersed import bedio, runsetup
+    g, meta = bedio.read_bed(bed)
+    g, meta = g.copy(), dict(meta)
+    mob = g.index[~g.fixed]
+    r = g.loc[mob[0], "r"]
+    if what.startswith("overlap"):
+        frac = float(what.split()[1]) / 100
+        # its downslope neighbour in the bottom layer (lattice i = 1, j = 0: the 5th mobile
+        # grain) moved towards grain 0 until they overlap by frac r, clear of every other grain
+        g.loc[mob[4], "x"] = g.loc[mob[0], "x"] + 2 * r - frac * r
+        words = "of the smaller radius (allowed: 5 %"
+    elif what == "d_min":
+        meta["d_min"] = 2.2 * r
+        words = "d_min"
+    else:
+        meta["d_mean"] = {"d_mean x2": 2 * meta["d_mean"], "d_mean /2": meta["d_mean"] / 2, "d_mean 0": 0.0}[what]
+        words = "d_mean = "
+    meta["nu_0"] = bedio.bed_packing_fraction(g, meta)
+    bedio.write_bed(tmp_path, "bad", g, meta)
+    p = run(tmp_path / "bad.parquet", tmp_path / "run")
+    errs = [l for l in p.stderr.splitlines() if "error:" in l]
+    assert p.returncode == 2 and len(errs) == 1 and words in errs[0] and "Traceback" not in p.stderr, p.stderr[-1500:]
+    assert not (tmp_path / "run").exists()
+    assert runsetup.OVERLAP_MAX == 0.05
 
 
 def fluid_abort(run, bed, out):
