@@ -14,6 +14,7 @@ import pandas as pd  # noqa: E402
 from .. import observables as ob  # noqa: E402
 from .. import run_summary  # noqa: E402
 from ..schema import Run  # noqa: E402
+from .placeholder import NotSupported
 
 plt.rcParams.update({"font.size": 10, "axes.labelsize": 10, "legend.fontsize": 8,
                      "figure.dpi": 100})
@@ -35,7 +36,7 @@ def record(run: Run) -> dict | None:
 def needs_grains(run: Run, what: str) -> None:
     """ValueError naming the figure when `run` is a record (no raw grains)."""
     if run.grains is None:
-        raise ValueError(f"{what} draws individual grains: it needs the raw grains file of {run.path}, "
+        raise NotSupported(f"{what} draws individual grains: it needs the raw grains file of {run.path}, "
                          f"which a reduced record does not keep")
 
 

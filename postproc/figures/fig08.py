@@ -18,6 +18,7 @@ import pandas as pd
 from .. import fits, model
 from ._common import colours, long_table, save
 from ._runtable import failing, model_fits, run_table
+from .placeholder import NotSupported
 
 
 def make(runs, out_base: str) -> dict:
@@ -25,10 +26,10 @@ def make(runs, out_base: str) -> dict:
     mf = model_fits(tab)
     a, ns = mf["a"][0], mf["nu_star"][0]
     if not (np.isfinite(a) and np.isfinite(ns)):
-        raise ValueError("Fig. 8 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
+        raise NotSupported("Fig. 8 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
     dil = failing(tab)
     if dil.empty:
-        raise ValueError("Fig. 8 needs dense runs that fail (a trigger)")
+        raise NotSupported("Fig. 8 needs dense runs that fail (a trigger)")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(8.5, 3.4))
     rows = []
     ths = sorted(dil["theta_deg"].unique())

@@ -20,6 +20,7 @@ from matplotlib.ticker import MaxNLocator
 from .. import model
 from ..run_summary import creep_mask
 from ._common import analyse, as_run, colours, long_table, save, slice_profiles
+from .placeholder import NotSupported
 
 
 def creep_profiles(run) -> dict | None:
@@ -51,7 +52,7 @@ def _runs(runs):
     out = [(r, creep_profiles(r)) for r in runs]
     out = [(r, cp) for r, cp in out if cp is not None]
     if not out:
-        raise ValueError("no run in the dense creep regime among the runs given")
+        raise NotSupported("no run in the dense creep regime among the runs given")
     return out
 
 

@@ -14,6 +14,7 @@ import pandas as pd
 from .. import model
 from ._common import colours, long_table, save
 from ._runtable import model_fits, run_table
+from .placeholder import NotSupported
 
 
 def make(runs, out_base: str) -> dict:
@@ -21,7 +22,7 @@ def make(runs, out_base: str) -> dict:
     mf = model_fits(tab)
     (a, ea), (ns, ens) = mf["a"], mf["nu_star"]
     if not (np.isfinite(a) and np.isfinite(ns)):
-        raise ValueError("Fig. 13 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
+        raise NotSupported("Fig. 13 needs a and nu* (Eq. 13): " + "; ".join(mf["notes"]))
     fig, ax = plt.subplots(figsize=(4.5, 3.3))
     rows = []
     ths = sorted(tab["theta_deg"].unique())

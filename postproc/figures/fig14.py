@@ -10,6 +10,7 @@ import pandas as pd
 
 from ._common import colours, long_table, save
 from ._runtable import dense, fmt_pm, model_fits, run_table
+from .placeholder import NotSupported
 
 
 def make(runs, out_base: str) -> dict:
@@ -19,7 +20,7 @@ def make(runs, out_base: str) -> dict:
     d = dense(tab)
     d = d[np.isfinite(d["R_mean"].astype(float)) & (d["R_mean"] > 0)]
     if d.empty:
-        raise ValueError("Fig. 14 needs dense runs with a creep-averaged R")
+        raise NotSupported("Fig. 14 needs dense runs with a creep-averaged R")
     fig, ax = plt.subplots(figsize=(4.8, 3.5))
     rows = []
     ths = sorted(d["theta_deg"].unique())

@@ -17,6 +17,7 @@ import pandas as pd
 from .. import model
 from ..run_summary import creep_averages, creep_mask
 from ._common import analyse, as_run, colours, label_run, long_table, save
+from .placeholder import NotSupported
 
 
 def _make(runs, out_base, which):
@@ -37,7 +38,7 @@ def _make(runs, out_base, which):
                                "nu_over_nu0" if which == 15 else "eps_zz",
                                t_c_s=tc, R_mean=creep_averages(run)["R_mean"]))
     if not rows:
-        raise ValueError(f"Fig. {which} needs dense runs with t_c from Eq. 30 (<R> > 1, a fluid record)")
+        raise NotSupported(f"Fig. {which} needs dense runs with t_c from Eq. 30 (<R> > 1, a fluid record)")
     xl = np.linspace(0, xmax, 20)
     yl = 1 - xl if which == 15 else model.eps_zz_creep_linear(xl, 1.0)
     ax.plot(xl, yl, "k--", label="Eq. 32" if which == 15 else "Eq. 34")

@@ -13,6 +13,7 @@ import pandas as pd
 from .. import model
 from ._common import colours, long_table, save
 from ._runtable import failing, fmt_pm, model_fits, run_table
+from .placeholder import NotSupported
 
 
 def make(runs, out_base: str) -> dict:
@@ -22,7 +23,7 @@ def make(runs, out_base: str) -> dict:
     d = failing(tab)
     d = d[np.isfinite(d["t_c"].astype(float)) & (d["t_c"] > 0)].copy()
     if d.empty or not np.isfinite(a * ns * e):
-        raise ValueError("Fig. 17 needs dense runs that fail with t_c (Eq. 30: <R> > 1, a fluid record) "
+        raise NotSupported("Fig. 17 needs dense runs that fail with t_c (Eq. 30: <R> > 1, a fluid record) "
                          "and a, nu* (Eq. 13): " + "; ".join(mf["notes"]))
     d["y"] = d["t_trig"] / d["t_c"]
     fig, ax = plt.subplots(figsize=(4.8, 3.5))

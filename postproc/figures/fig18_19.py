@@ -9,13 +9,14 @@ import pandas as pd
 
 from .. import run_summary
 from ._common import as_run, colours, label_run, long_table, save
+from .placeholder import NotSupported
 
 
 def contact_series(run) -> pd.DataFrame:
     """The run's contact series (run_summary.contacts); ValueError for a run without contacts."""
     df = run_summary.contacts(run)
     if df is None:
-        raise ValueError(f"{run.path}: no contact series (a run without contacts)")
+        raise NotSupported(f"{run.path}: no contact series (a run without contacts)")
     return df
 
 

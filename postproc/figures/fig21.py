@@ -15,6 +15,7 @@ import pandas as pd
 from .. import model
 from ._common import colours, long_table, save
 from ._runtable import dense, fmt_pm, model_fits, run_table
+from .placeholder import NotSupported
 
 
 def make(runs, out_base: str, theta_r_deg: float | None = None) -> dict:
@@ -22,7 +23,7 @@ def make(runs, out_base: str, theta_r_deg: float | None = None) -> dict:
     mf = model_fits(tab, theta_r_deg)
     s, tr, mr, ab, ns = (mf[k][0] for k in ("s", "theta_r_deg", "mu_star_r", "ab", "nu_star"))
     if not np.all(np.isfinite([s, tr, mr, ab, ns])):
-        raise ValueError("Fig. 21 needs s, theta_r (Eq. 41) and ab, nu* (Eqs. 28, 13): "
+        raise NotSupported("Fig. 21 needs s, theta_r (Eq. 41) and ab, nu* (Eqs. 28, 13): "
                          + "; ".join(mf["notes"]))
     d = dense(tab)
     d = d[np.isfinite(d["R_mean"].astype(float))]

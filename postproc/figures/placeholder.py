@@ -14,6 +14,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pandas as pd  # noqa: E402
 
 
+class NotSupported(ValueError):
+    """The runs given cannot support this figure (too few runs of a regime, no trigger, no fluid
+    or contact record, raw files not kept): a labelled placeholder with this reason, not a
+    failure of the code (workflow/scripts/figure.py: status "placeholder"; any other exception
+    is status "error")."""
+
+
 def make(out_base: str, fig: str, caption: str, reason: str, inputs=(), status="placeholder") -> dict:
     d = os.path.dirname(out_base)
     if d:

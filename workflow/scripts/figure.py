@@ -1,8 +1,10 @@
 """Rule figure: make fig{NN} with postproc.figures.FIGURES when postproc has it, else
-a labelled placeholder (placeholder.py). With figure_errors = placeholder a figure
-that postproc cannot make from these runs (e.g. a fit with too few runs in the smoke
-grid) is also a labelled placeholder (status "error", the exception in the log and in
-the .json); with figure_errors = fail the job fails."""
+a labelled placeholder (placeholder.py). A figure that these runs cannot support (the
+figure raises placeholder.NotSupported: e.g. a fit with too few runs, no failing dense bed
+in the smoke grid) is a labelled placeholder with the reason (status "placeholder"). Any
+other exception is a failure of the code: with figure_errors = placeholder a labelled
+placeholder of status "error" (the exception in the log and in the .json), with
+figure_errors = fail the job fails."""
 import json
 import os
 import traceback
@@ -46,6 +48,9 @@ if key in PP:
             PP[key](runs, out_base, theta_r_deg=sum(rep) / len(rep) if rep else None)
         else:
             PP[key](runs, out_base)
+    except placeholder.NotSupported as e:   # these runs cannot support it: a placeholder with the reason
+        info |= {"status": "placeholder", "reason": f"not supported by these runs: {e}"}
+        placeholder.make(out_base, fig, caption, info["reason"], data_inputs)
     except Exception as e:  # noqa: BLE001
         traceback.print_exc()
         if smk.config.get("figure_errors", "placeholder") == "fail":   # not a param: no rerun trigger
