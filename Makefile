@@ -77,7 +77,8 @@ paper-figures-inside: build-inside
 	  --config results/paper-records.yaml \
 	  $(if $(wildcard records/paper/liggghts/nu*),--backend-records liggghts=records/paper/liggghts) \
 	  $(if $(wildcard records/paper/openfoam/nu*),--backend-records openfoam=records/paper/openfoam) \
-	  $(if $(wildcard records/paper/scaling/nu*),--scaling records/paper/scaling)
+	  $(if $(wildcard records/paper/scaling/nu*),--scaling records/paper/scaling) \
+	  $(if $(wildcard records/paper/dry/nu*),--dry records/paper/dry)
 	snakemake -c $(JOBS) --configfile results/paper-records.yaml
 	# numerical checks: each check record against its baseline (records/paper/checks/pairs.yaml)
 	python -m postproc.checks records/paper/checks/pairs.yaml --out results/paper/checks/checks

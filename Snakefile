@@ -45,6 +45,7 @@ include: "workflow/rules/analyse.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/scaling.smk"
+include: "workflow/rules/dry.smk"
 include: "workflow/rules/report.smk"
 
 

@@ -23,6 +23,7 @@ a link is never replaced (one line, exit 2).
 from __future__ import annotations
 
 import argparse
+import glob
 import os
 import re
 import sys
@@ -84,7 +85,8 @@ def parse_backend_records(specs) -> dict[str, str]:
 
 
 def build(records: str, set_up: str, beds: str, repose: str | None, base: str, config_out: str,
-          backend: str = "yade", others: dict[str, str] | None = None, scaling: str | None = None) -> dict:
+          backend: str = "yade", others: dict[str, str] | None = None, scaling: str | None = None,
+          dry: str | None = None) -> dict:
     """Link the records of `backend` (the reference: the figures' runs) from `records` and of
     every other backend from others[backend]; a record of another backend must be on a bed and
     angle the reference also has (it becomes that backend's part of the grid, backend_grids);
@@ -95,7 +97,7 @@ def build(records: str, set_up: str, beds: str, repose: str | None, base: str, c
         die(f"--backend-records: {backend} is the reference backend, its records are --records")
     for path, what in ((records, "--records"), (beds, "--beds"), (base, "--base"),
                        *((f, f"--backend-records {b}") for b, f in others.items()),
-                       *(((scaling, "--scaling"),) if scaling else ())):
+                       *(((scaling, "--scaling"),) if scaling else ()), *(((dry, "--dry"),) if dry else ())):
         if not os.path.exists(path):
             die(f"{what}: no such file or folder '{path}'")
     found = find_records(records, set_up)
@@ -137,6 +139,12 @@ def build(records: str, set_up: str, beds: str, repose: str | None, base: str, c
         link(rec, name)
         scal.setdefault((nu, th), []).append(name)
     cfg["scaling"] = [{"nu0": float(nu), "theta": float(th), "runs": r} for (nu, th), r in sorted(scal.items())]
+    cfg["dry_controls"] = []
+    for rec in sorted(glob.glob(os.path.join(dry, "nu*_th*_dry_*"))) if dry else []:
+        if os.path.exists(os.path.join(rec, "summary.json")):
+            name = f"results/{prof}/dry_runs/{os.path.basename(rec)}"
+            link(rec, name)
+            cfg["dry_controls"].append(name)
     cfg["inputs"] = "records"
     cfg["backends"] = [backend, *sub_grids]
     cfg["reference_backend"] = backend
@@ -183,14 +191,17 @@ def main(argv=None) -> int:
                          "e.g. liggghts=records/paper/liggghts; repeatable")
     ap.add_argument("--scaling", default=None, help="folder of records of grid beds and angles under another "
                                                     "set-up (viscosity), e.g. records/paper/scaling")
+    ap.add_argument("--dry", default=None, help="folder of dry control records nu<nu0>_th<theta>_dry_<law> "
+                                                "(fluid=none runs, postproc.dry), e.g. records/paper/dry")
     a = ap.parse_args(argv)
     cfg = build(a.records, a.set_up, a.beds, a.repose, a.base, a.config, others=parse_backend_records(a.backend_records),
-                scaling=a.scaling)
+                scaling=a.scaling, dry=a.dry)
     n = sum(len(g["nu0"]) for g in cfg["grid"])
     m = {b: sum(len(g["nu0"]) for g in sub) for b, sub in cfg.get("backend_grids", {}).items()}
     print(f"{PROG}: {n} records linked under results/{cfg['profile']}/"
           + "".join(f", {k} of {b}" for b, k in m.items())
           + (f", {sum(len(e['runs']) for e in cfg['scaling'])} scaling records" if cfg["scaling"] else "")
+          + (f", {len(cfg['dry_controls'])} dry controls" if cfg["dry_controls"] else "")
           + f"; config {a.config}")
     return 0
 

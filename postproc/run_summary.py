@@ -186,7 +186,8 @@ def summary(run) -> dict:
     out |= creep_averages(run)
     out |= contact_averages(run)
     out |= flow_state(run)
-    out |= {"vx_cm_end": float(last["vx_cm"]), "nu_end": float(last["nu"]), "eps_zx_end": float(last["eps_zx"])}
+    out |= {"vx_cm_end": float(last["vx_cm"]), "vx_cm_peak": float(ts["vx_cm"].abs().max()), "nu_end": float(last["nu"]),
+            "eps_zx_end": float(last["eps_zx"])}
     if "p_f0" in ts:
         out |= {"p_f0_min": float(ts["p_f0"].min()), "p_f0_absmax": float(ts["p_f0"].abs().max())}
     return out

@@ -10,6 +10,7 @@ rule report:
         repose=[f"results/{{profile}}/repose/nu{wfutil.nu_tag(v)}/repose.json" for v in config["repose"].get("nu0", [])]
         if config["repose"]["enabled"] else [],
         scaling=[f"results/{{profile}}/scaling/nu{n}_th{t}.json" for n, t in wfutil.scaling_points(config)],
+        dry=["results/{profile}/dry/controls.json"] if config["dry_controls"] else [],
     output:
         "results/{profile}/report.md",
     log:

@@ -150,6 +150,11 @@ properties:
           type: array
           minItems: 1
           items: {type: string, minLength: 1, x-message: "scaling[].runs are run folders (raw outputs, or records with inputs: records)"}
+  dry_controls:
+    type: array
+    default: []
+    x-message: "dry_controls is a list of dry control run folders or records (cases/yade/avalanche.py --set fluid=none), analysed by postproc.dry and shown in the report beside the immersed runs"
+    items: {type: string, minLength: 1, x-message: "dry_controls[] are run folders or records of fluid=none runs"}
   container:
     type: string
     default: containers/immersed.sif

@@ -200,6 +200,35 @@ if scal:
                      + f" | {fmt(R_['trig_ratio'], 3)} |")
         L += ["", f"![{name}]({rel}.png)", "", f"[PDF]({rel}.pdf) · [data]({rel}.csv) · [JSON]({rel}.json)", ""]
 
+# dry controls (rule dry_controls, postproc.dry) beside the immersed run of the same bed and angle
+dry = [json.load(open(p)) for p in getattr(smk.input, "dry", [])]
+if dry:
+    imm = {(round(r["nu_0"], 4), float(r["theta_deg"])): r for r in runs if r["backend"] == wfutil.ref_backend(cfg)}
+    L += ["## Dry controls: the immersed protocol without the fluid", "",
+          "Each bed tilted at once from its relaxed state, like the immersed runs, with the fluid removed (no drag, no "
+          "pore pressure; the grains keep their buoyant weight; `cases/yade/avalanche.py --set fluid=none`). Verdict "
+          "(postproc/dry.py): the bed avalanches when |v_x^cm| over the last quarter of the hold exceeds 0.01 sqrt(g d) "
+          "and is not smaller than over the quarter before, else it stands (the dry tilting test's criterion). "
+          f"Immersed: the `{wfutil.ref_backend(cfg)}` run of the same bed and angle (outcome as in Runs).", "",
+          "| nu_0 | theta (deg) | contact law | dry verdict | dry v_x^cm by quarter (m/s) | dry eps_zx end | dry nu end "
+          "| hold (s) | immersed outcome | immersed v_x^cm peak / end (m/s) | immersed eps_zx end | cost (wall s / s) |",
+          "| --- " * 12 + "|"]
+    for c in sorted(dry[0]["controls"], key=lambda c: (c["kn"], c["theta_deg"], c["nu_0"])):
+        r = imm.get((round(c["nu_0"], 4), float(c["theta_deg"])))
+        L.append(f"| {fmt(c['nu_0'])} | {fmt(c['theta_deg'])} | {c['law']} | {c['verdict']} | "
+                 + " ".join(fmt(v, 2) for v in c["vx_cm_quarters"])
+                 + f" | {fmt(c['eps_zx_end'], 3)} | {fmt(c['nu_end'])} | {fmt(c['t_end'], 2)} | "
+                 + (f"{fails(r)} | {fmt(r.get('vx_cm_peak'), 2)} / {fmt(r['vx_cm_end'], 2)} | "
+                    f"{fmt(r.get('eps_zx_end'), 3)}" if r else "– | – | –")
+                 + f" | {fmt(c.get('wall_per_simulated_s'), 3)} |")
+    L += ["", "Instantaneous dry tilt, per bed and contact law: the largest grid angle at which it stands and the "
+          "smallest at which it avalanches (beside the dry tilting test's stepped start angle, section Angle of "
+          "repose, when measured):", "", "| nu_0 | contact law | stands up to (deg) | avalanches from (deg) |",
+          "| --- | --- | --- | --- |"]
+    for a in dry[0]["dry_angles"]:
+        L.append(f"| {fmt(a['nu_0'])} | {a['law']} | {fmt(a['stands_up_to_deg'], 3)} | {fmt(a['avalanches_from_deg'], 3)} |")
+    L += [""]
+
 # the paper's findings next to ours (postproc.findings), reference backend
 ref_runs = [r for r in runs if r["backend"] == wfutil.ref_backend(cfg)]
 L += ["## The paper's findings and ours", "",
