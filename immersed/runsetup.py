@@ -15,6 +15,8 @@ NO_PRE_RELAX = {"steps": 0, "skipped": True, "note": "none (pre_relax false): th
 def read_bed_checked(path, die):
     """(grains, meta) of a bed file that exists, reads in the common bed format
     (bedio.read_bed) and has 0 < nu_0 <= 0.7405; otherwise one line through `die`."""
+    if Path(path).is_dir():
+        die(f"--bed '{path}' is a folder: name a bed file in it (.parquet, .csv or .json of the common bed format)")
     if not (Path(path).exists() or Path(str(Path(path).with_suffix("")) + ".json").exists()):
         die(f"--bed: no such bed file '{path}' (prepare it with cases/yade/prepare.py)")
     try:
@@ -154,6 +156,23 @@ def check_coupling(meta, P, die):
         die(f"lattice_velocity = {c:g} m/s must be in [{c_min:.3g}, {c_max:.3g}] m/s for this bed and profile "
             f"(low end: Mach <= 0.1 at sqrt(g d) and dt_LBM <= t_p / {DRAG_STEPS:g}, t_p = rho_s d^2 / (18 eta) = "
             f"{t_p:.3g} s; high end: dt_LBM = dx / c >= dt_dem = {P['dt_dem']:g} s)")
+
+
+def check_memory(G, meta, P, die, bytes_per_value=8):
+    """The lattice's populations (19 per node, ghost layers included) must fit in this
+    machine's memory; die(one line with the lattice size, the memory it needs and has)."""
+    import os
+    if P.get("fluid", "lbm") == "none":
+        return
+    nx, ny = round(meta["L_x"] / G["dx"]), round(meta["L_y"] / G["dx"])
+    need = 19 * (nx + 2) * (ny + 2) * (G["nz"] + 2) * bytes_per_value
+    try:
+        have = os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError):
+        return
+    if need > 0.8 * have:
+        die(f"d_over_dx = {P['d_over_dx']:g}: the lattice {nx} x {ny} x {G['nz']} needs {need / 2**30:.3g} GiB for its "
+            f"populations, this machine has {have / 2**30:.3g} GiB (allowed: 80 %); lower d_over_dx")
 
 
 def run_geometry(meta, P, theta_deg):

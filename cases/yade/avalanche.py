@@ -72,6 +72,7 @@ runsetup.check_time_step(bed, P, die)
 
 runsetup.check_coupling(meta, P, die)
 G = runsetup.run_geometry(meta, P, args.theta)
+runsetup.check_memory(G, meta, P, die)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 

@@ -133,8 +133,10 @@ def load_profile(name, overrides=()):
         v = prof[k]
         try:
             v = [float(x) for x in v] if typ is list else typ(v)
-        except (TypeError, ValueError):
+        except (TypeError, ValueError, OverflowError):
             fail(f"profile {name}: {k} = {prof[k]!r} is not a {typ.__name__} ({meaning})")
+        if typ in (float, int, list) and not all(math.isfinite(x) for x in (v if typ is list else [v])):
+            fail(f"profile {name}: {k} = {prof[k]!r} must be a finite number ({meaning})")
         if not ok(v):
             fail(f"profile {name}: {k} = {v} out of range; allowed: {meaning}")
         prof[k] = v

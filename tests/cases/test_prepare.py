@@ -107,6 +107,9 @@ def test_smoke_summary(smoke):
     (["--set", "margin_d=0.5"], "margin_d"),
     # 0.5704 would be written as bed_nu0.57 over the bed of 0.57 (names hold 3 decimals)
     (["--nu0", "0.57", "0.5704"], "--nu0 = 0.5704 has more than 3 decimals"),
+    # 1e400 parses to inf: named as not finite (was a traceback, NaN to integer; d_mean blamed gamma_n)
+    (["--set", "kn=1e400"], "kn = '1e400' must be a finite number"),
+    (["--set", "d_mean=1e400"], "d_mean = '1e400' must be a finite number"),
 ])
 def test_bad_input(tmp_path, args, word):
     out = tmp_path / "out"

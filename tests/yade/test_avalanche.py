@@ -400,3 +400,18 @@ def test_dry_control_is_yade_only(bed, tmp_path):
     errs = [l for l in p.stderr.splitlines() if "error" in l]
     assert p.returncode == 2 and len(errs) == 1 and "fluid" in errs[0] and "YADE only" in errs[0], p.stderr
     assert not (tmp_path / "l" / "run.json").exists()
+
+
+def test_bed_that_is_a_folder_refused(tmp_path):
+    p = run(tmp_path, tmp_path / "run")
+    errs = [l for l in p.stderr.splitlines() if "error:" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "is a folder: name a bed file" in errs[0], p.stderr[-1000:]
+
+
+def test_lattice_too_large_for_memory_refused(tmp_path):
+    """The paper bed at d/dx 100 (600 x 600 x 3014 nodes, 155 GiB of populations): said with the
+    lattice and the memory it needs, not std::bad_alloc."""
+    p = run(REPO / "records" / "paper" / "beds_seed1" / "bed_nu0.63.parquet", tmp_path / "run", "--set", "d_over_dx=100")
+    errs = [l for l in p.stderr.splitlines() if "error:" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "600 x 600 x 3014 needs 155 GiB" in errs[0], p.stderr[-1000:]
+    assert not (tmp_path / "run").exists()
