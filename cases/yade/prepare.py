@@ -99,9 +99,16 @@ PROFILE_KEYS = {  # key: (type, check, meaning)
 }
 
 
+LOCKED = []   # the --out folder once this process holds its lock (fail() removes it if nothing else is in it)
+
+
 def fail(msg):
     sys.stderr.write(f"{PROG}: error: {msg}\n")
     sys.stderr.flush()
+    for folder in LOCKED:
+        if set(os.listdir(folder)) <= {".lock"}:
+            import shutil
+            shutil.rmtree(folder, ignore_errors=True)
     sys.exit(2)
 
 
@@ -176,6 +183,13 @@ if out.exists() and not out.is_dir():
     fail(f"--out = {args.out} exists and is not a folder")
 if P["nu_stop"] > min(targets) - P["nu_accuracy"] and P["nu_stop"] > lo:
     pass  # nu_stop is lowered below to min(targets) - margin when needed
+# one preparation at a time per folder (a second one, e.g. another seed into the same folder,
+# fails at once naming the holder's pid instead of overwriting its beds)
+from immersed import runident  # noqa: E402
+created = not out.exists()
+runident.lock_folder(out, fail)
+if created:
+    LOCKED.append(out)
 
 # ----------------------------------------------------------------- derived numbers
 d = P["d_mean"]

@@ -143,3 +143,20 @@ def test_unreached_target_writes_nothing(tmp_path):
     lines = error_lines(p)
     assert len(lines) == 1 and "--nu0 = 0.655 not reached" in lines[0], p.stderr[-2000:]
     assert not out.exists() or os.listdir(out) == []
+
+
+def test_one_preparation_per_folder(tmp_path):
+    """A second preparation into a folder another one is writing fails at once, naming the
+    holder's pid, and leaves it alone (two workflows with --nolock deleted each other's beds)."""
+    import fcntl
+    import os
+    out = tmp_path / "out"
+    out.mkdir()
+    with open(out / ".lock", "a+") as fh:          # what a running prepare.py holds
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fh.write("4242")
+        fh.flush()
+        p = prepare("--profile", "smoke", "--out", out, timeout=120)
+    lines = error_lines(p)
+    assert p.returncode == 2 and len(lines) == 1 and "another process (pid 4242)" in lines[0], p.stderr[-1000:]
+    assert os.listdir(out) == [".lock"]
