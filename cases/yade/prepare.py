@@ -237,6 +237,13 @@ def base_layer():
     r2_mean = (r_max ** 3 - r_min ** 3) / (3 * (r_max - r_min)) if r_max > r_min else r_min ** 2
     n = max(1, int(round(phi * L * L / (math.pi * r2_mean))))
     r = rng.uniform(r_min, r_max, n)
+    # a few dozen disks can draw an area fraction well above phi, up to 2D jamming (~0.84: the
+    # smoke profile's seed 4 drew 0.842 and never separated): drop the last disks while it exceeds
+    # phi by more than half a mean disk. Draws that did not exceed it are unchanged (the paper
+    # beds of seeds 1 and 2 drew 0.802 and 0.788).
+    while len(r) > 1 and (math.pi * (r ** 2).sum() - phi * L * L) > 0.5 * math.pi * r2_mean:
+        r = r[:-1]
+    n = len(r)
     xy = rng.uniform(0, L, (n, 2))
     for it in range(20000):
         dxy = xy[:, None, :] - xy[None, :, :]

@@ -160,3 +160,16 @@ def test_one_preparation_per_folder(tmp_path):
     lines = error_lines(p)
     assert p.returncode == 2 and len(lines) == 1 and "another process (pid 4242)" in lines[0], p.stderr[-1000:]
     assert os.listdir(out) == [".lock"]
+
+
+def test_seed_whose_base_drew_too_dense(tmp_path):
+    """The smoke profile's seed 4 drew its 16 base disks at an area fraction of 0.842 (beyond 2D
+    jamming) and failed with 'base_area_fraction 0.8 too dense'; its base now keeps the area
+    fraction within half a disk of 0.8 and the preparation works like every other seed's."""
+    out = tmp_path / "out"
+    p = prepare("--profile", "smoke", "--seed", "4", "--nu0", "0.60", "--out", out, "--quiet", timeout=600)
+    assert p.returncode == 0, p.stderr[-2000:]
+    grains, meta = bedio.read_bed(out / f"{bedio.bed_stem(0.60)}.parquet")
+    base = grains[grains.fixed]
+    phi = (3.141592653589793 * base.r ** 2).sum() / (meta["L_x"] * meta["L_y"])
+    assert abs(phi - 0.8) <= 0.5 * 3.141592653589793 * (base.r ** 2).mean() / (meta["L_x"] * meta["L_y"]) + 1e-12
