@@ -129,8 +129,27 @@ def _grains_frame(grains):
     df["id"] = df["id"].astype("int64")
     for c in "xyzr":
         df[c] = df[c].astype("float64")
-    df["fixed"] = df["fixed"].astype(bool)
+    df["fixed"] = _fixed_flags(df["fixed"])
     return df
+
+
+def _fixed_flags(col):
+    """The fixed column as booleans: bool, 0/1 or true/false (any case); any other value (e.g.
+    'yes', which pandas' astype(bool) would take as True) raises ValueError naming it."""
+    import pandas as pd
+    if col.dtype == bool:
+        return col
+    if pd.api.types.is_numeric_dtype(col):
+        bad, flags = ~col.isin([0, 1]), col == 1
+    else:
+        low = col.astype(str).str.strip().str.lower()
+        bad, flags = ~low.isin(["0", "1", "true", "false"]), low.isin(["1", "true"])
+    if bad.any():
+        k = int(bad.to_numpy().argmax())
+        v = col.iloc[k]
+        raise ValueError(f"bed: column fixed holds {v.item() if hasattr(v, 'item') else v!r} (row {k}): "
+                         f"must be true/false or 1/0")
+    return flags.astype(bool)
 
 
 def check_bed(grains, meta):
