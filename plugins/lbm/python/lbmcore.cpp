@@ -128,6 +128,8 @@ PYBIND11_MODULE(lbmcore, m) {
       .def_readwrite("magic", &FluidParams::magic, "TRT magic parameter Lambda")
       .def_readwrite("body_accel", &FluidParams::body_accel, "body force as an ACCELERATION [m/s^2]")
       .def_readwrite("interpolated_bb", &FluidParams::interpolated_bb)
+      .def_readwrite("links_per_node", &FluidParams::links_per_node,
+                     "half-way sphere links inside the kernel's sweep, solid nodes not updated (LBM_PER_NODE_LINKS overrides)")
       .def_readwrite("radius_shift", &FluidParams::radius_shift, "hydrodynamic radius r + radius_shift dx [dx units], |.| <= 0.5")
       .def_readwrite("average_forces", &FluidParams::average_forces, "forces/torques = mean of the last two steps (Ladd 1994)")
       .def_readwrite("u_max_expected", &FluidParams::u_max_expected, "[m/s], startup log only")
@@ -197,6 +199,8 @@ PYBIND11_MODULE(lbmcore, m) {
       .def("step", &Fluid::step, py::arg("n") = 1, py::call_guard<py::gil_scoped_release>())
       .def("failed", &Fluid::failed, "True after a step aborted (the in-place state is that of the failed step; load() or set_equilibrium() to go on)")
       .def("aa_swapped", &Fluid::aa_swapped, "AA layout of the populations: True = the next step is a streaming step")
+      .def("links_per_node", &Fluid::links_per_node,
+           "True: per-node sphere links (links_per_node / LBM_PER_NODE_LINKS=1, half-way bounce-back)")
       .def("time_step_count", &Fluid::time_step_count)
       .def_property_readonly("time", &Fluid::time)
       .def("forces", [](const Fluid& f) { return per_sphere(f.forces()); }, "(n,3) [N] from the last step")

@@ -189,15 +189,34 @@ void Fluid::build_kernel() {
   // face are taken before the faces anyway, fused_layers)
   const char* env = std::getenv("LBM_FUSED_LINKS");
   bool separate = !(env && std::string(env) == "1");
-  for (int fidx = 0; fidx < 4; ++fidx) separate = separate || p_.faces[fidx].type == FaceType::Pressure;
+  bool xy_pressure = false;
+  for (int fidx = 0; fidx < 4; ++fidx) xy_pressure = xy_pressure || p_.faces[fidx].type == FaceType::Pressure;
+  separate = separate || xy_pressure;
   links_in_sweep_ = fused_layers(g_.nz, separate);
+  // per-node links (half-way only): FluidParams::links_per_node, overridden by LBM_PER_NODE_LINKS=1 / 0.
+  // Every layer's links in the sweep on the rows being updated, except the layers next to a
+  // pressure face on z and all layers with one on x or y (the face must see the links first):
+  // those take the separate pass; solid nodes are not updated in any layer.
+  const char* pn = std::getenv("LBM_PER_NODE_LINKS");
+  bool per_node = p_.links_per_node;
+  if (pn && std::string(pn) == "1") per_node = true;
+  if (pn && std::string(pn) == "0") per_node = false;
+  per_node_requested_ = per_node;
+  links_per_node_ = per_node && !p_.interpolated_bb;
+  if (links_per_node_) {
+    links_in_sweep_.assign(std::size_t(g_.nz), xy_pressure ? 0 : 1);
+    if (p_.faces[4].type == FaceType::Pressure) links_in_sweep_[0] = 0;
+    if (p_.faces[5].type == FaceType::Pressure) links_in_sweep_[std::size_t(g_.nz - 1)] = 0;
+  }
   const bool forced = accel_lat_[0] != 0.0 || accel_lat_[1] != 0.0 || accel_lat_[2] != 0.0;
   ForcingGuo fg;
   fg.ax = accel_lat_[0];
   fg.ay = accel_lat_[1];
   fg.az = accel_lat_[2];
   auto make = [this](auto c, auto frc) {
-    kernel_ = [c, frc](Lattice& L, double lim, const FusedLinks* fl) { return stream_collide(L, c, frc, lim, fl); };
+    kernel_ = [c, frc](Lattice& L, double lim, const FusedLinks* fl, bool skip_solid) {
+      return stream_collide(L, c, frc, lim, fl, skip_solid);
+    };
   };
   if (p_.collision == Collision::TRT) {
     const CollisionTRT c = CollisionTRT::from_tau(tau_, p_.magic);
@@ -249,7 +268,11 @@ std::string Fluid::startup_log() const {
   }
   o << "\nlbm: body acceleration = (" << p_.body_accel[0] << ", " << p_.body_accel[1] << ", " << p_.body_accel[2]
     << ") m/s^2; sphere links: " << (p_.interpolated_bb ? "linear interpolated bounce-back (BFL)" : "half-way bounce-back")
-    << (std::count(links_in_sweep_.begin(), links_in_sweep_.end(), 1) ? " in the kernel's sweep" : " in a separate pass")
+    << (links_per_node_ ? (std::count(links_in_sweep_.begin(), links_in_sweep_.end(), 1)
+                               ? " per node (in the kernel's sweep on the rows it updates; solid nodes not updated)"
+                               : " in a separate pass (per-node mode: solid nodes not updated)")
+        : std::count(links_in_sweep_.begin(), links_in_sweep_.end(), 1) ? " in the kernel's sweep" : " in a separate pass")
+    << (per_node_requested_ && !links_per_node_ ? " (per-node links are half-way only: not used with BFL)" : "")
     << ", refill: equilibrium, particle forces: " << (p_.average_forces ? "mean of the last two steps" : "last step")
     << ", hydrodynamic radius r + " << p_.radius_shift << " dx\n";
   if (!spheres_.empty()) {
@@ -431,7 +454,8 @@ void Fluid::step(int nsteps) {
     fl.rows = &SphereLinkRows::rows_hook;
     fl.ctx = &link_rows_;
     fl.in_sweep = links_in_sweep_.data();
-    const KernelStats st = kernel_(L_, abort_u2, link_rows_.active ? &fl : nullptr);
+    fl.same_rows = links_per_node_;
+    const KernelStats st = kernel_(L_, abort_u2, link_rows_.active ? &fl : nullptr, links_per_node_);
     L_.swapped = !L_.swapped;  // the kernel left the other AA layout
     double t4 = omp_get_wtime();
     double link_s = 0.0;  // mean time per thread in the links (separate pass and sweep)
@@ -562,6 +586,10 @@ std::vector<double> Fluid::density_field() const {
   std::vector<double> out(g_.interior());
   for_each_interior(g_, [&](std::size_t n, std::size_t o) {
     double rho, u[3];
+    if (links_per_node_ && !L_.fluid[n]) {  // solid nodes are not updated: their slots hold no state
+      out[o] = units_.density_to_si(1.0);
+      return;
+    }
     compute_macro(S, n, rho, u);
     out[o] = units_.density_to_si(rho);
   });

@@ -66,6 +66,9 @@ class Fluid {
   // AA layout of the populations: true = the next step is a streaming step (even step count
   // from a fresh start). Diagnostics and tests.
   bool aa_swapped() const { return L_.swapped; }
+  // true: the sphere links are per node (FluidParams::links_per_node or LBM_PER_NODE_LINKS=1, and
+  // half-way bounce-back); false: the separate pass (or LBM_FUSED_LINKS)
+  bool links_per_node() const { return links_per_node_; }
   long time_step_count() const { return step_; }
   double time() const { return units_.time_to_si(double(step_)); }
   // Hydrodynamic force [N] / torque about the centre [N m] on each sphere, flattened (3 per
@@ -116,8 +119,10 @@ class Fluid {
   std::vector<std::unique_ptr<FaceBoundary>> pre_faces_, post_faces_;  // before / after sphere links
   int n_periodic_ = 0;  // pre_faces_[0 .. n_periodic_) are the periodic axes, in x, y, z order
   // bulk kernel (in place, AA pattern; the caller flips L_.swapped)
-  std::function<KernelStats(Lattice&, double, const FusedLinks*)> kernel_;
+  std::function<KernelStats(Lattice&, double, const FusedLinks*, bool)> kernel_;
   std::vector<std::uint8_t> links_in_sweep_;  // per layer: its sphere links are evaluated in the kernel's sweep
+  bool links_per_node_ = false;  // per-node links: in the sweep on the rows being updated, solid nodes not updated
+  bool per_node_requested_ = false;  // links_per_node or LBM_PER_NODE_LINKS=1 (not used with BFL)
   SphereLinkRows link_rows_;                  // the sphere links of the current step
 
   SphereSet spheres_, flagged_;  // current spheres; the spheres of the last geometry update (refill)

@@ -42,6 +42,12 @@ struct FluidParams {
   // the force density is rho_local * body_accel.
   std::array<double, 3> body_accel{{0.0, 0.0, 0.0}};
   bool interpolated_bb = false;  // linear interpolated bounce-back (BFL 2001) on sphere links
+  // Per-node sphere links (half-way bounce-back only): the links of each row block are applied
+  // inside the bulk kernel's sweep just before the kernel updates those rows, and solid nodes are
+  // not updated (stream_collide.hpp). Same populations as the separate pass, forces to
+  // round-off. The environment variable LBM_PER_NODE_LINKS=1 / 0 (read at construction)
+  // overrides this field. Ignored with interpolated_bb (BFL keeps the separate pass).
+  bool links_per_node = false;
   // Hydrodynamic radius: the fluid sees every sphere with radius r + radius_shift dx (in
   // lattice spacings, |shift| <= 0.5). A calibration of the sub-grid wall position: at
   // d/dx = 10 the permeability of dense packings is 6-14 % too high with either scheme and a

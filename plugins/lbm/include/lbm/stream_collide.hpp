@@ -6,7 +6,12 @@
 // inner loop (i fastest) has no loop-carried dependence (omp simd). No boundary branches:
 // the values a fluid node receives across a boundary link were written beforehand into its
 // pull slots by the boundary operators. Solid nodes are written the rest state w_q
-// (arithmetic blend with the fluid mask, no branch). The caller flips L.swapped afterwards.
+// (arithmetic blend with the fluid mask, no branch), or, with skip_solid (the per-node sphere
+// links), not updated at all: a vector of nodes that are all solid is skipped, and in a vector
+// with fluid and solid lanes the solid lanes store back the values they loaded (each node's
+// 19 slots are its own in the step, so what is there is what was loaded); their slots keep
+// what the fluid neighbours wrote there, which is what the per-node links read (see
+// FusedLinks::same_rows). The caller flips L.swapped afterwards.
 // Returns the max u^2 over fluid nodes and the number of fluid nodes with !(u^2 <= abort_u2)
 // (which also counts non-finite values).
 // Sphere links inside the sweep (FusedLinks, optional): for each layer k with in_sweep[k + 1],
@@ -14,6 +19,14 @@
 // kLinkRowBlock rows ahead of the kernel's rows (sphere_boundary.hpp gives the dependencies);
 // the layers are then dealt in chunks of kFusedChunk, and in_sweep[k] may be set only for layers
 // k that are neither the first nor the last of their chunk (fused_layers()).
+// Per-node placement (FusedLinks::same_rows, with skip_solid): for each layer k with
+// in_sweep[k], the links of each row block of layer k are evaluated just before the kernel
+// updates the same rows, by the same thread. Half-way bounce-back needs no lag once solid nodes
+// are not updated: a link x -> x + c_q reads f*_q(x) only, whose slot (post(x, q): slot qbar at
+// x in the streaming step, slot q at x + c_q in the local step) belongs in this step to the
+// solid node x + c_q, which does not write it; and it writes pull(x, qbar), a slot only x reads
+// (before it writes it: each node loads its populations before its stores). Layers go to the
+// threads in static chunks of kLayerChunk, as without links.
 #pragma once
 #include <cstdint>
 #include <type_traits>
@@ -39,6 +52,7 @@ struct FusedLinks {
   void (*rows)(const void* ctx, int k, int j0, int j1, int tid) = nullptr;  // links of rows j0 .. j1-1 of layer k
   const void* ctx = nullptr;
   const std::uint8_t* in_sweep = nullptr;  // per layer: 1 = its links are evaluated in the sweep
+  bool same_rows = false;  // per-node placement: links of layer k's rows just before their update (above)
 };
 // The layers whose links the sweep can take: not the first or last of a chunk of kFusedChunk
 // (nor the last layer). none = true (a pressure face on x or y, which must see the links of
@@ -93,10 +107,13 @@ LBM_INLINE void store(pop_t* p, T v) {
 // nodes i .. i + lanes(T) - 1 of a row: p[q][i] is read as f_q, f*_q is written to p[qbar][i]
 // (in both AA layouts the slot a node writes f*_q to is the one it read f_qbar from, so one
 // row pointer per direction serves both: 19 pointers live in the loop instead of 38)
-template <class T, class Coll, class Forcing>
+template <class T, bool Skip, class Coll, class Forcing>
 LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
                               const Coll& col, const Forcing& frc, double abort_u2, T& mx, long& nb) {
   using namespace d3q19;
+  if constexpr (Skip && std::is_same_v<T, double>) {
+    if (m[i] == 0) return;  // solid node: not updated (u2 = 0 counts as neither max nor bad)
+  }
   T f[Q];
   static_for<Q>([&](auto Qc) {
     constexpr int q = decltype(Qc)::value;
@@ -137,29 +154,36 @@ LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
     // it), relaxed and stored before the next, so that only the moments stay live (the 19
     // populations kept in registers across the whole collision spill on x86-64)
     const auto pre = collision_prepare<Forcing::enabled>(rho, ux, uy, uz, Fx, Fy, Fz);
-    const auto put = [&](auto Qc, T v) {
+    // put(q, v, old): f*_q = v into slot p[qbar] + i; old = the raw value loaded from that slot
+    // (Skip: what solid lanes store back)
+    const auto put = [&](auto Qc, T v, T old) {
       constexpr int q = decltype(Qc)::value;
-      if constexpr (kShifted) store<T>(p[opp[q]] + i, fl ? T(v - w[q]) : splat<T>(0.0));
+      if constexpr (Skip) store<T>(p[opp[q]] + i, fl ? (kShifted ? T(v - w[q]) : v) : old);
+      else if constexpr (kShifted) store<T>(p[opp[q]] + i, fl ? T(v - w[q]) : splat<T>(0.0));
       else store<T>(p[opp[q]] + i, fl ? v : splat<T>(w[q]));
     };
-    const auto get = [&](auto Qc) {
-      constexpr int q = decltype(Qc)::value;
-      T v = load<T>(p[q] + i);
-      if constexpr (kShifted) v = v + w[q];
+    const auto raw = [&](auto Qc) { return load<T>(p[decltype(Qc)::value] + i); };  // as stored
+    const auto shift = [&](auto Qc, T v) {
+      if constexpr (kShifted) v = v + w[decltype(Qc)::value];
       return v;
     };
     {
-      T f0 = get(std::integral_constant<int, 0>{});
+      const std::integral_constant<int, 0> Q0;
+      const T r0 = raw(Q0);
+      T f0 = shift(Q0, r0);
       col.template rest<Forcing::enabled>(f0, pre);
-      put(std::integral_constant<int, 0>{}, f0);
+      put(Q0, f0, r0);
     }
     static_for<9>([&](auto P) {
       constexpr int q = 2 * decltype(P)::value + 1;
-      T fq = get(std::integral_constant<int, q>{});
-      T fb = get(std::integral_constant<int, q + 1>{});
+      const std::integral_constant<int, q> Qa;
+      const std::integral_constant<int, q + 1> Qb;
+      const T rq = raw(Qa), rb = raw(Qb);
+      T fq = shift(Qa, rq);
+      T fb = shift(Qb, rb);
       col.template pair<Forcing::enabled, q>(fq, fb, pre);
-      put(std::integral_constant<int, q>{}, fq);
-      put(std::integral_constant<int, q + 1>{}, fb);
+      put(Qa, fq, rb);  // f*_q goes where f_qbar was read, and vice versa
+      put(Qb, fb, rq);
     });
     const T u2 = fl ? T(ux * ux + uy * uy + uz * uz) : splat<T>(0.0);
     mx = u2 > mx ? u2 : mx;
@@ -168,7 +192,27 @@ LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
   }
 }
 
-template <int VL, class Coll, class Forcing>
+// true if any of the n mask bytes at m is non-zero (n = 1, 2, 4, 8)
+template <int n>
+LBM_INLINE bool any_fluid(const std::uint8_t* m) {
+  if constexpr (n == 8) {
+    std::uint64_t v;
+    __builtin_memcpy(&v, m, 8);
+    return v != 0;
+  } else if constexpr (n == 4) {
+    std::uint32_t v;
+    __builtin_memcpy(&v, m, 4);
+    return v != 0;
+  } else if constexpr (n == 2) {
+    std::uint16_t v;
+    __builtin_memcpy(&v, m, 2);
+    return v != 0;
+  } else {
+    return m[0] != 0;
+  }
+}
+
+template <int VL, bool Skip, class Coll, class Forcing>
 LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__ m, int nx,
                             const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
   using namespace d3q19;
@@ -179,14 +223,17 @@ LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__
   double mx = maxu2;
   long nb = nbad;
   int i = 0;
-  for (; i + VL <= nx; i += VL) collide_nodes<vd>(p, m, i, col, frc, abort_u2, mxv, nb);
+  for (; i + VL <= nx; i += VL) {
+    if (Skip && !any_fluid<VL>(m + i)) continue;  // all solid: nothing to do
+    collide_nodes<vd, Skip>(p, m, i, col, frc, abort_u2, mxv, nb);
+  }
   // the rest of the row in narrower vectors (VL/2, VL/4 lanes), then scalar: a scalar node
   // costs nearly a full vector, and rows of e.g. 60 nodes leave 4 after the 8-lane vectors
   if constexpr (VL >= 8) {
     typedef typename Vec<VL / 2>::vd vh;
     if (i + VL / 2 <= nx) {
       vh mh = splat<vh>(0.0);
-      collide_nodes<vh>(p, m, i, col, frc, abort_u2, mh, nb);
+      if (!Skip || any_fluid<VL / 2>(m + i)) collide_nodes<vh, Skip>(p, m, i, col, frc, abort_u2, mh, nb);
       for (int l = 0; l < VL / 2; ++l) mx = mh[l] > mx ? mh[l] : mx;
       i += VL / 2;
     }
@@ -195,12 +242,12 @@ LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__
     typedef typename Vec<2>::vd v2;
     if (i + 2 <= nx) {
       v2 m2 = splat<v2>(0.0);
-      collide_nodes<v2>(p, m, i, col, frc, abort_u2, m2, nb);
+      if (!Skip || any_fluid<2>(m + i)) collide_nodes<v2, Skip>(p, m, i, col, frc, abort_u2, m2, nb);
       for (int l = 0; l < 2; ++l) mx = m2[l] > mx ? m2[l] : mx;
       i += 2;
     }
   }
-  for (; i < nx; ++i) collide_nodes<double>(p, m, i, col, frc, abort_u2, mx, nb);
+  for (; i < nx; ++i) collide_nodes<double, Skip>(p, m, i, col, frc, abort_u2, mx, nb);
   for (int l = 0; l < VL; ++l) mx = mxv[l] > mx ? mxv[l] : mx;
   maxu2 = mx;
   nbad = nb;
@@ -216,51 +263,54 @@ struct LayerArgs {
   double abort_u2;
   const FusedLinks* links;  // null: no links in the sweep
 };
-template <int VL, class Coll, class Forcing>
+template <int VL, bool Skip, class Coll, class Forcing>
 LBM_INLINE void layer(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, int tid, double& maxu2,
                       long& nbad) {
   using namespace d3q19;
   const int ny = a.g->ny;
   const FusedLinks* fl = a.links;
-  const bool fuse = fl && k + 1 < a.g->nz && fl->in_sweep[k + 1];
+  const bool fuse = fl && !fl->same_rows && k + 1 < a.g->nz && fl->in_sweep[k + 1];
+  const bool here = fl && fl->same_rows && fl->in_sweep[k];  // per-node placement
   constexpr int B = kLinkRowBlock;
   if (fuse) fl->rows(fl->ctx, k + 1, 0, B < ny ? B : ny, tid);
   for (int j0 = 0; j0 < ny; j0 += B) {
     const int j1 = j0 + B < ny ? j0 + B : ny;
     if (fuse && j1 < ny) fl->rows(fl->ctx, k + 1, j1, j1 + B < ny ? j1 + B : ny, tid);  // one block ahead
+    if (here) fl->rows(fl->ctx, k, j0, j1, tid);  // the links of these rows, then their update
     for (int j = j0; j < j1; ++j) {
       const long base = long(a.g->idx(0, j, k));
       pop_t* p[Q];
       for (int q = 0; q < Q; ++q) p[q] = a.F + base + a.soff[q];
-      collide_row<VL>(p, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
+      collide_row<VL, Skip>(p, a.mask + base, a.g->nx, col, frc, a.abort_u2, maxu2, nbad);
     }
   }
 }
 // The layer kernel compiled for each instruction set (function attributes, not -march, so
 // that nothing else of the library uses the wider instructions). x86-64-v2 is the baseline.
-template <class Coll, class Forcing>
+template <bool Skip, class Coll, class Forcing>
 __attribute__((target("arch=x86-64-v4"))) void layer_v4(const LayerArgs& a, const Coll& col, const Forcing& frc,
                                                          int k, int tid, double& maxu2, long& nbad) {
-  layer<8>(a, col, frc, k, tid, maxu2, nbad);
+  layer<8, Skip>(a, col, frc, k, tid, maxu2, nbad);
 }
-template <class Coll, class Forcing>
+template <bool Skip, class Coll, class Forcing>
 __attribute__((target("arch=x86-64-v3"))) void layer_v3(const LayerArgs& a, const Coll& col, const Forcing& frc,
                                                          int k, int tid, double& maxu2, long& nbad) {
-  layer<4>(a, col, frc, k, tid, maxu2, nbad);
+  layer<4, Skip>(a, col, frc, k, tid, maxu2, nbad);
 }
-template <class Coll, class Forcing>
+template <bool Skip, class Coll, class Forcing>
 void layer_v2(const LayerArgs& a, const Coll& col, const Forcing& frc, int k, int tid, double& maxu2, long& nbad) {
-  layer<2>(a, col, frc, k, tid, maxu2, nbad);
+  layer<2, Skip>(a, col, frc, k, tid, maxu2, nbad);
 }
 }  // namespace detail
 
 // Layers are dealt to the threads in static chunks of kLayerChunk (lattice.hpp; balances
 // boundary work concentrated in a bed, same as the first touch of the populations), or of
-// kFusedChunk with links in the sweep (links: may be null).
+// kFusedChunk with links in the sweep one layer ahead (links: may be null). skip_solid: solid
+// nodes are not updated (required by, and only used with, the per-node links; see the top).
 // The instruction set is the one kernel_isa() chose (once per process).
 template <class Coll, class Forcing>
 KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, double abort_u2,
-                           const FusedLinks* links = nullptr) {
+                           const FusedLinks* links = nullptr, bool skip_solid = false) {
   using namespace d3q19;
   const Geometry& g = L.g;
   const long N = long(g.N);
@@ -271,11 +321,15 @@ KernelStats stream_collide(Lattice& L, const Coll& col, const Forcing& frc, doub
   }
   const detail::LayerArgs a{L.fA.data(), L.fluid.data(), soff, &g, abort_u2, links};
   typedef void (*LayerFn)(const detail::LayerArgs&, const Coll&, const Forcing&, int, int, double&, long&);
-  const LayerFn fn = pick_isa<LayerFn>(&detail::layer_v4<Coll, Forcing>, &detail::layer_v3<Coll, Forcing>,
-                                       &detail::layer_v2<Coll, Forcing>);
+  const LayerFn fn = skip_solid ? pick_isa<LayerFn>(&detail::layer_v4<true, Coll, Forcing>,
+                                                    &detail::layer_v3<true, Coll, Forcing>,
+                                                    &detail::layer_v2<true, Coll, Forcing>)
+                                : pick_isa<LayerFn>(&detail::layer_v4<false, Coll, Forcing>,
+                                                    &detail::layer_v3<false, Coll, Forcing>,
+                                                    &detail::layer_v2<false, Coll, Forcing>);
   double maxu2 = 0.0;
   long nbad = 0;
-  const int chunk = links ? kFusedChunk : kLayerChunk;
+  const int chunk = links && !links->same_rows ? kFusedChunk : kLayerChunk;
 #pragma omp parallel for schedule(static, chunk) reduction(max : maxu2) reduction(+ : nbad) if (g.interior() >= 32768)
   for (int k = 0; k < g.nz; ++k) fn(a, col, frc, k, omp_get_thread_num(), maxu2, nbad);
   KernelStats st;
