@@ -52,12 +52,22 @@ def spheres_bcc(rng):
     return pos * DX, np.full(len(pos), 5.0 * DX)
 
 
-def fluid(nz=NZ, interpolated=True):
+# the sphere-link variants (--links): scheme and placement
+LINK_VARIANTS = {
+    "bfl": dict(interpolated=True, per_node=False),          # BFL, separate pass (the default)
+    "halfway": dict(interpolated=False, per_node=False),     # half-way bounce-back, separate pass
+    "halfway-per-node": dict(interpolated=False, per_node=True),  # half-way, per node in the kernel's sweep
+}
+
+
+def fluid(nz=NZ, interpolated=True, per_node=False):
     """The benchmark's fluid: NX x NY x nz, no-slip bottom, constant-pressure top, x/y periodic
-    (lbmcore imported here: the caller sets OMP_NUM_THREADS and PYTHONPATH first)."""
+    (lbmcore imported here: the caller sets OMP_NUM_THREADS and PYTHONPATH first).
+    per_node: FluidParams.links_per_node (builds without it: only False)."""
     import lbmcore
+    kw = {"links_per_node": True} if per_node else {}
     p = lbmcore.FluidParams(nx=NX, ny=NY, nz=nz, dx=DX, dt=DT, rho=RHO, eta=ETA, quiet=True,
-                            interpolated_bb=interpolated)
+                            interpolated_bb=interpolated, **kw)
     F = p.faces
     F[4] = lbmcore.Face.no_slip()
     F[5] = lbmcore.Face.pressure_outlet(0.0)
@@ -69,21 +79,24 @@ def med(x):
     return float(np.median(x))
 
 
-def run_one(threads, repeats, steps, variants):
+def run_one(threads, repeats, steps, variants, links=("bfl",)):
     import lbmcore
     nodes = NX * NY * NZ
     padded = (NX + 2) * (NY + 2) * (NZ + 2)
 
     f0 = fluid()
     f0.step(2)
-    fs = fluid()
     rng = np.random.default_rng(0)
     pos, r = spheres_bcc(rng)
     vel = rng.normal(0, 0.01, pos.shape)  # m/s: 0.0077 dx per step displacement scale
     om = rng.normal(0, 10.0, pos.shape)
-    fs.set_spheres(pos, r, vel=vel, omega=om)
-    fs.step(2)
-    state = {"pos": pos}
+    FS, state = {}, {}
+    for lv in links:  # one fluid per link variant, the same sphere motion in each
+        FS[lv] = fluid(**LINK_VARIANTS[lv])
+        FS[lv].set_spheres(pos, r, vel=vel, omega=om)
+        FS[lv].step(2)
+        state[lv] = pos
+    fs = FS[links[0]]
     lb = {}
     lb_err = {}
     if variants:
@@ -102,7 +115,7 @@ def run_one(threads, repeats, steps, variants):
             lb_err["import"] = f"lbmpy not importable: {e}"
     T = {k: [] for k in ("bw", "bw_inplace", "fluid", "spheres")}
     T.update({"lbmpy " + v: [] for v in lb})
-    phases = []
+    phases = {lv: [] for lv in links}
     for rep in range(repeats):
         T["bw"].append(lbmcore.bandwidth_test(padded, threads, 3, "kernel"))
         T["bw_inplace"].append(lbmcore.bandwidth_test(padded, threads, 3, "inplace"))
@@ -114,17 +127,20 @@ def run_one(threads, repeats, steps, variants):
         T.setdefault("fluid_faces", []).append(f0.timings()["faces"])
         for v, st in lb.items():
             T["lbmpy " + v].append(lbmpy_kernel.time_steps(st, steps))
-        fs.reset_timings()
-        t0 = time.perf_counter()
-        for _ in range(steps):
-            state["pos"] = state["pos"] + vel * DT
-            fs.set_spheres(state["pos"], r, vel=vel, omega=om)
-            fs.step(1)
-        T["spheres"].append(time.perf_counter() - t0)
-        tm = fs.timings()
-        phases.append({k: 1e3 * tm[k] / steps for k in ("flagging", "links", "sphere_bc", "kernel", "faces", "guard")})
-        if "spheres_reflagged" in tm:  # builds with footprint margins
-            T.setdefault("reflagged", []).append(tm["spheres_reflagged"] / steps)
+        for lv in links:
+            fv = FS[lv]
+            fv.reset_timings()
+            t0 = time.perf_counter()
+            for _ in range(steps):
+                state[lv] = state[lv] + vel * DT
+                fv.set_spheres(state[lv], r, vel=vel, omega=om)
+                fv.step(1)
+            T.setdefault("spheres " + lv, []).append(time.perf_counter() - t0)
+            tm = fv.timings()
+            phases[lv].append({k: 1e3 * tm[k] / steps for k in ("flagging", "links", "sphere_bc", "kernel", "faces", "guard")})
+            if "spheres_reflagged" in tm:  # builds with footprint margins
+                T.setdefault("reflagged " + lv, []).append(tm["spheres_reflagged"] / steps)
+    T["spheres"] = T["spheres " + links[0]]
     out = {"threads": threads, "repeats": repeats, "steps": steps, "n_spheres": len(r), "n_links": fs.n_links(),
            "solid_fraction_lower70": float(fs.solid_field()[:, :, : int(0.7 * NZ)].mean())}
     out["GBps"] = med(T["bw"])
@@ -154,9 +170,20 @@ def run_one(threads, repeats, steps, variants):
         out["ours_over_lbmpy_per_repeat_median"] = med([tb / tf for tf, tb in zip(T["fluid"], T["lbmpy " + best])])
         out["kernel_only_over_lbmpy_per_repeat_median"] = med(
             [tb / tf for tf, tb in zip(T["fluid_kernel"], T["lbmpy " + best])])
-    out["ms_per_step_spheres"] = {k: med([ph[k] for ph in phases]) for k in phases[0]}
-    if "reflagged" in T:
-        out["reflagged_per_step"] = med(T["reflagged"])
+    out["links_variants"] = list(links)
+    out["by_links"] = {}
+    for lv in links:
+        ph = phases[lv]
+        out["by_links"][lv] = {
+            "n_links": FS[lv].n_links(), "spheres_MLUPS": mlups(T["spheres " + lv]),
+            "spheres_ms": 1e3 * med(T["spheres " + lv]) / steps,
+            "spheres_over_fluid": 1e3 * med(T["spheres " + lv]) / steps / out["fluid_ms"],
+            "spheres_over_fluid_per_repeat_median": med([ts / tf for ts, tf in zip(T["spheres " + lv], T["fluid"])]),
+            "ms_per_step_spheres": {k: med([p_[k] for p_ in ph]) for k in ph[0]},
+            "reflagged_per_step": med(T["reflagged " + lv]) if "reflagged " + lv in T else float("nan")}
+    first = out["by_links"][links[0]]
+    out["ms_per_step_spheres"] = first["ms_per_step_spheres"]
+    out["reflagged_per_step"] = first["reflagged_per_step"]
     return out
 
 
@@ -170,6 +197,8 @@ def main():
     ap.add_argument("--variants", default="aa:avx512,aa:avx,pull:avx512,pull:avx")
     ap.add_argument("--no-lbmpy", action="store_true")
     ap.add_argument("--json", default="")
+    ap.add_argument("--links", default="bfl", help="sphere-link variants, comma separated: " + ", ".join(LINK_VARIANTS)
+                    + " (each its own fluid, interleaved in the same process; the main table shows the first)")
     a = ap.parse_args()
     if a.repeats < 3:
         sys.exit("bench_lbm.py: error: --repeats = %d must be >= 3 (medians)" % a.repeats)
@@ -181,8 +210,12 @@ def main():
             sys.exit("bench_lbm.py: error: lbmpy is not importable by " + sys.executable + "; install the pinned "
                      "comparison with `make bench-venv` and run `containers/run build/bench-venv/bin/python "
                      "bench/bench_lbm.py`, or pass --no-lbmpy")
+    links = tuple(v for v in a.links.split(",") if v)
+    for v in links:
+        if v not in LINK_VARIANTS:
+            sys.exit(f"bench_lbm.py: error: --links {v}: unknown (known: {', '.join(LINK_VARIANTS)})")
     if a.child:
-        print(json.dumps(run_one(a.child, a.repeats, a.steps, variants)))
+        print(json.dumps(run_one(a.child, a.repeats, a.steps, variants, links)))
         return
     rows = []
     for t in [int(x) for x in a.threads.split(",")]:
@@ -190,7 +223,7 @@ def main():
         if a.module_dir:
             env["PYTHONPATH"] = os.path.abspath(a.module_dir) + os.pathsep + env.get("PYTHONPATH", "")
         cmd = [sys.executable, __file__, "--child", str(t), "--repeats", str(a.repeats), "--steps", str(a.steps),
-               "--variants", ",".join(variants) if variants else ""]
+               "--variants", ",".join(variants) if variants else "", "--links", ",".join(links)]
         if a.no_lbmpy:
             cmd.append("--no-lbmpy")
         res = subprocess.run(cmd, env=env, capture_output=True, text=True)
@@ -227,15 +260,19 @@ def main():
     for r in rows:
         print(f"  {r['threads']} threads: " + ", ".join(f"{k} {v:.1f}" for k, v in r["lbmpy_MLUPS"].items())
               + ("; errors: " + "; ".join(f"{k}: {v}" for k, v in r["lbmpy_errors"].items()) if r["lbmpy_errors"] else ""))
-    print("ms per step with 1000 spheres (median):")
-    print("| threads | flagging | links | sphere BC | kernel | faces | guard | step with spheres | fluid-only step "
-          "| ns per link (sphere BC) | spheres re-flagged per step |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for r in rows:
-        m = r["ms_per_step_spheres"]
-        print(f"| {r['threads']} | {m['flagging']:.2f} | {m['links']:.2f} | {m['sphere_bc']:.2f} | {m['kernel']:.2f} | "
-              f"{m['faces']:.2f} | {m['guard']:.2f} | {r['spheres_ms']:.2f} | {r['fluid_ms']:.2f} | "
-              f"{1e6 * m['sphere_bc'] / r['n_links']:.1f} | {r.get('reflagged_per_step', float('nan')):.0f} |")
+    print("ms per step with 1000 spheres (median; sphere BC of the per-node links: their time inside the sweep):")
+    print("| links | threads | flagging | links | sphere BC | kernel | faces | guard | step with spheres | fluid-only step "
+          "| spheres / fluid-only (median / per-repeat) | MLUPS with spheres | ns per link (sphere BC) "
+          "| spheres re-flagged per step |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for lv in links:
+        for r in rows:
+            b = r["by_links"][lv]
+            m = b["ms_per_step_spheres"]
+            print(f"| {lv} | {r['threads']} | {m['flagging']:.2f} | {m['links']:.2f} | {m['sphere_bc']:.2f} | "
+                  f"{m['kernel']:.2f} | {m['faces']:.2f} | {m['guard']:.2f} | {b['spheres_ms']:.2f} | {r['fluid_ms']:.2f} | "
+                  f"{b['spheres_over_fluid']:.2f} / {b['spheres_over_fluid_per_repeat_median']:.2f} | "
+                  f"{b['spheres_MLUPS']:.1f} | {1e6 * m['sphere_bc'] / b['n_links']:.1f} | {b['reflagged_per_step']:.0f} |")
     r0 = rows[0]
     print(f"spheres: {r0['n_spheres']}, solid fraction in the lower 70 %: {r0['solid_fraction_lower70']:.3f}, "
           f"links: {r0['n_links']}")

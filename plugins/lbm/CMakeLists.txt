@@ -9,6 +9,7 @@ add_library(lbm_core STATIC
   src/particle_flagging.cpp
   src/sphere_links.cpp
   src/sphere_boundary.cpp
+  src/per_node_links.cpp
   src/refill.cpp
   src/bandwidth.cpp
   src/kernel_isa.cpp)

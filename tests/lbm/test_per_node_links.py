@@ -1,17 +1,15 @@
 """Per-node sphere links (FluidParams.links_per_node / LBM_PER_NODE_LINKS=1): half-way bounce-back
-applied inside the bulk kernel's sweep on the rows being updated, solid nodes not updated.
+node by node inside the bulk kernel's sweep on the rows being updated, solid nodes not updated
+(plugins/lbm/include/lbm/per_node_links.hpp).
 
 Against the separate half-way pass (the reference, links_per_node=False) on the same cases:
-the fluid populations are the same values (the bounced populations are the same expressions of
-the same inputs; only the solid nodes' slots differ, and no fluid node reads them), so the
-fields at fluid nodes and the forces/torques must agree to round-off (the per-sphere sums are
-added in another order, and FMA contraction may differ per link). Cases: moving and rotating spheres crossing the periodic
-faces, re-flagged every step (refill, footprint mass balance), one reaching into the top layer
-(a constant-pressure face: that layer takes the separate pass) or a moving-wall top, body force.
-Also: the momentum balance of fluid and spheres in a closed periodic box, determinism for a
-fixed thread count, and that the environment variable and BFL fall back as documented. The
-physics of the path (Galilean invariance, drag, torque, conservation) is the rest of tests/lbm
-run with LBM_PER_NODE_LINKS=1.
+moving and rotating spheres crossing the periodic faces, re-flagged every step (refill,
+footprint mass balance), one reaching into the top layer (a constant-pressure face: that layer
+takes its links before the face) or a moving-wall top, body force, radius_shift 0.03. Also: the
+momentum balance of fluid and spheres in a closed periodic box, determinism for a fixed thread
+count, and that the environment variable and BFL fall back as documented. The physics of the
+path (Galilean invariance, drag, torque, conservation) is the rest of tests/lbm run with
+LBM_PER_NODE_LINKS=1.
 """
 import os
 
@@ -43,35 +41,44 @@ VEL = np.array([[0.03, -0.004, 0.0], [0.0, 0.02, 0.003], [-0.015, 0.0, 0.002], [
 OM = np.array([[0.0, 0.0, 0.002], [0.001, 0.0, 0.0], [0.0, 0.003, 0.0], [0.0, 0.0, 0.0], [0.0, 0.001, 0.0]])
 
 
-def _run(per_node, top, steps=30, radius_shift=0.03):
+def _run(per_node, top, steps=30, radius_shift=0.03, spin=True):
     f = _fluid(per_node, top, radius_shift=radius_shift)
+    om = OM if spin else 0 * OM
     for it in range(steps):
-        f.set_spheres((POS + it * VEL) * DX, R * DX, vel=VEL * DX / DT, omega=OM / DT)
+        f.set_spheres((POS + it * VEL) * DX, R * DX, vel=VEL * DX / DT, omega=om / DT)
         f.step(1)
     return f
 
 
+def _rel(x, y):
+    return np.max(np.abs(x - y)) / np.max(np.abs(y))
+
+
 @pytest.mark.parametrize("top", ["pressure", "wall"])
-def test_per_node_equals_the_separate_half_way_pass(top):
-    a, b = _run(False, top), _run(True, top)
+@pytest.mark.parametrize("spin", [False, True])
+def test_per_node_equals_the_separate_half_way_pass(top, spin):
+    """Populations: the bounced value f*_q - 6 w_q c_q.u_w is the same at the link midpoint (per
+    node) and at the true surface point (separate pass), c_q.(Omega x c_q) = 0: the fields at
+    fluid nodes agree to round-off (1e-13 relative; measured 2e-16 of the density). Forces: the
+    same expression for translating spheres (u_w = V on every link): round-off. Torques, and the
+    forces of spinning spheres: the wall point enters the Galilean term -u_w (f*_q - f_qbar) and
+    the lever arm, (qf - 1/2) c_q apart, terms of order w u^2 per link; tolerance 3e-3 of the
+    largest value (measured: forces 5e-4, torques 1.6e-3 at wall speeds up to 0.04 c)."""
+    a, b = _run(False, top, spin=spin), _run(True, top, spin=spin)
     assert not a.links_per_node() and b.links_per_node()
     assert "per node" in b.startup_log()
     assert a.n_links() > 0 and a.n_links() == b.n_links()
     fluid = a.solid_field() == 0
     assert np.array_equal(fluid, b.solid_field() == 0)
-    # fluid nodes: the same values up to the FMA contraction of the link arithmetic (a link falls
-    # in the vector body or the remainder of the SIMD loop depending on the batch; measured:
-    # bitwise equal with LBM_ISA=v2 and v3, 1 ulp of the density with v4)
-    tol = 1e-13 * ROUNDOFF
+    tol = 1e-13 * ROUNDOFF  # float build: the rounding of the same values differs more
     for get in ("density_field", "velocity_field"):  # (the excess pressure is the density less rho0)
         x, y = getattr(a, get)(), getattr(b, get)()
-        assert np.max(np.abs(x[fluid] - y[fluid])) <= tol * np.max(np.abs(y[fluid])), get
-    for get in ("forces", "torques"):
-        x, y = getattr(a, get)(), getattr(b, get)()
-        assert np.max(np.abs(x - y)) <= tol * np.max(np.abs(y)), get
+        assert _rel(x[fluid], y[fluid]) <= tol, get
     assert abs(a.total_mass() - b.total_mass()) <= tol * b.total_mass()
-    pa, pb = np.array(a.total_momentum()), np.array(b.total_momentum())
-    assert np.max(np.abs(pa - pb)) <= 1e-10 * ROUNDOFF * np.max(np.abs(pb))
+    assert _rel(np.array(a.total_momentum()), np.array(b.total_momentum())) <= 1e-10 * ROUNDOFF
+    assert _rel(a.forces(), b.forces()) <= (3e-3 if spin else tol), "forces"
+    assert _rel(a.torques(), b.torques()) <= 3e-3, "torques"
+    assert _rel(a.torques(), b.torques()) > tol  # the lever arms do differ (the check can fail)
 
 
 def test_per_node_is_deterministic():

@@ -445,7 +445,7 @@ void Fluid::step(int nsteps) {
     double t1 = omp_get_wtime();
     // sphere links: the layers the kernel's sweep does not take now, the others in the sweep
     apply_sphere_links(L_, spheres_, link_mask_, p_.interpolated_bb, bfl_mass_, link_work_, link_rows_,
-                       links_in_sweep_);
+                       links_in_sweep_, links_per_node_);
     double t2 = omp_get_wtime();
     const double pass_s = link_rows_.seconds();
     for (auto& fb : post_faces_) fb->apply(L_);

@@ -13,6 +13,7 @@
 #include "lbm/interpolated_bounce_back.hpp"
 #include "lbm/kernel_isa.hpp"
 #include "lbm/momentum_exchange.hpp"
+#include "lbm/per_node_links.hpp"
 
 namespace lbm {
 
@@ -277,7 +278,8 @@ void apply_rows_v2(const SphereLinkRows::Ctx& c, int k, int j0, int j1, double* 
 }  // namespace
 
 void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
-                           bool interpolated, const double* bfl_shift, std::vector<double>& work_, int nthreads) {
+                           bool interpolated, const double* bfl_shift, std::vector<double>& work_, int nthreads,
+                           bool per_node) {
   const Geometry& g = L.g;
   ns = spheres.size();
   active = ns > 0 && mask.size() == g.N;
@@ -303,7 +305,7 @@ void SphereLinkRows::setup(Lattice& L, const SphereSet& spheres, const std::vect
     T.w6[q] = 6.0 * w[q];
     T.w2[q] = 2.0 * w[q];
   }
-  rows_fn = pick_isa(&apply_rows_v4, &apply_rows_v3, &apply_rows_v2);
+  rows_fn = per_node && !interpolated ? per_node_link_rows_fn() : pick_isa(&apply_rows_v4, &apply_rows_v3, &apply_rows_v2);
   for (int a = 0; a < 3; ++a) {
     c.per[a] = g.periodic[a];
     c.Ln[a] = g.n(a);
@@ -381,14 +383,14 @@ void SphereLinkRows::finish(std::vector<double>& F, std::vector<double>& T, BflM
 
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
                         bool interpolated, BflMassBalance& bfl, std::vector<double>& work, SphereLinkRows& R,
-                        const std::vector<std::uint8_t>& in_sweep) {
+                        const std::vector<std::uint8_t>& in_sweep, bool per_node) {
   const Geometry& g = L.g;
   const int nt = omp_get_max_threads();
   if (interpolated) {
     bfl.resize(spheres.size());
     bfl.before_links();
   }
-  R.setup(L, spheres, mask, interpolated, interpolated ? bfl.shift.data() : nullptr, work, nt);
+  R.setup(L, spheres, mask, interpolated, interpolated ? bfl.shift.data() : nullptr, work, nt, per_node);
   if (!R.active) return;
   // the layers the kernel's sweep does not take, in a fixed order (static schedule: the same
   // layers go to the same threads every step)

@@ -59,8 +59,9 @@ struct SphereLinkRows {
   static constexpr int kAcc = 8;  // per sphere and thread: Fx Fy Fz Tx Ty Tz, BFL excess, link count
   double* work = nullptr;  // nt x (kAcc ns + 8): the sums per sphere, the thread's seconds, padding; then the SoA
 
+  // per_node (half-way only): the rows are evaluated node by node (per_node_links.hpp)
   void setup(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask, bool interpolated,
-             const double* bfl_shift, std::vector<double>& work_, int nthreads);
+             const double* bfl_shift, std::vector<double>& work_, int nthreads, bool per_node = false);
   void rows(int k, int j0, int j1, int tid) const;  // the links of rows j0 .. j1 - 1 of z layer k
   double seconds() const;  // mean time per thread spent in rows() since setup
   static void rows_hook(const void* self, int k, int j0, int j1, int tid);  // the same, for FusedLinks
@@ -71,10 +72,11 @@ struct SphereLinkRows {
 
 // Sets up R for this step (BFL: the mass shift of each sphere, bfl_mass_balance.hpp) and applies
 // the links of every layer k with !in_sweep[k] (all layers if in_sweep is empty); the others are
-// left to the kernel's sweep (R.rows_hook). work: scratch (per-thread sums), reused.
+// left to the kernel's sweep (R.rows_hook). work: scratch (per-thread sums), reused. per_node:
+// the per-node half-way links (per_node_links.hpp; not with interpolated).
 void apply_sphere_links(Lattice& L, const SphereSet& spheres, const std::vector<std::uint32_t>& mask,
                         bool interpolated, BflMassBalance& bfl, std::vector<double>& work, SphereLinkRows& R,
-                        const std::vector<std::uint8_t>& in_sweep);
+                        const std::vector<std::uint8_t>& in_sweep, bool per_node = false);
 // After the kernel: F, T (3 * n_spheres, lattice units, overwritten: force and torque on each
 // sphere), the BFL balance updated; link_seconds: mean time per thread in the links (or null).
 void finish_sphere_links(const SphereLinkRows& R, bool interpolated, BflMassBalance& bfl, std::vector<double>& F,

@@ -7,9 +7,9 @@
 // the values a fluid node receives across a boundary link were written beforehand into its
 // pull slots by the boundary operators. Solid nodes are written the rest state w_q
 // (arithmetic blend with the fluid mask, no branch), or, with skip_solid (the per-node sphere
-// links), not updated at all: a vector of nodes that are all solid is skipped, and in a vector
-// with fluid and solid lanes the solid lanes store back the values they loaded (each node's
-// 19 slots are its own in the step, so what is there is what was loaded); their slots keep
+// links), not updated at all: each vector starts at the next fluid node of the row, and in a
+// vector with fluid and solid lanes the solid lanes store back the values they loaded (each
+// node's 19 slots are its own in the step, so what is there is what was loaded); their slots keep
 // what the fluid neighbours wrote there, which is what the per-node links read (see
 // FusedLinks::same_rows). The caller flips L.swapped afterwards.
 // Returns the max u^2 over fluid nodes and the number of fluid nodes with !(u^2 <= abort_u2)
@@ -192,26 +192,6 @@ LBM_INLINE void collide_nodes(pop_t* const* p, const std::uint8_t* m, int i,
   }
 }
 
-// true if any of the n mask bytes at m is non-zero (n = 1, 2, 4, 8)
-template <int n>
-LBM_INLINE bool any_fluid(const std::uint8_t* m) {
-  if constexpr (n == 8) {
-    std::uint64_t v;
-    __builtin_memcpy(&v, m, 8);
-    return v != 0;
-  } else if constexpr (n == 4) {
-    std::uint32_t v;
-    __builtin_memcpy(&v, m, 4);
-    return v != 0;
-  } else if constexpr (n == 2) {
-    std::uint16_t v;
-    __builtin_memcpy(&v, m, 2);
-    return v != 0;
-  } else {
-    return m[0] != 0;
-  }
-}
-
 template <int VL, bool Skip, class Coll, class Forcing>
 LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__ m, int nx,
                             const Coll& col, const Forcing& frc, double abort_u2, double& maxu2, long& nbad) {
@@ -223,26 +203,40 @@ LBM_INLINE void collide_row(pop_t* const* p_in, const std::uint8_t* __restrict__
   double mx = maxu2;
   long nb = nbad;
   int i = 0;
-  for (; i + VL <= nx; i += VL) {
-    if (Skip && !any_fluid<VL>(m + i)) continue;  // all solid: nothing to do
-    collide_nodes<vd, Skip>(p, m, i, col, frc, abort_u2, mxv, nb);
+  if constexpr (Skip) {
+    // solid nodes are not updated: each vector starts at the next fluid node (its solid lanes
+    // store back what they loaded), so runs of solid nodes cost nothing
+    for (;;) {
+      while (i < nx && m[i] == 0) ++i;
+      if (i + VL > nx) break;
+      collide_nodes<vd, Skip>(p, m, i, col, frc, abort_u2, mxv, nb);
+      i += VL;
+    }
+  } else {
+    for (; i + VL <= nx; i += VL) collide_nodes<vd, Skip>(p, m, i, col, frc, abort_u2, mxv, nb);
   }
   // the rest of the row in narrower vectors (VL/2, VL/4 lanes), then scalar: a scalar node
   // costs nearly a full vector, and rows of e.g. 60 nodes leave 4 after the 8-lane vectors
   if constexpr (VL >= 8) {
     typedef typename Vec<VL / 2>::vd vh;
+    if constexpr (Skip) {
+      while (i < nx && m[i] == 0) ++i;
+    }
     if (i + VL / 2 <= nx) {
       vh mh = splat<vh>(0.0);
-      if (!Skip || any_fluid<VL / 2>(m + i)) collide_nodes<vh, Skip>(p, m, i, col, frc, abort_u2, mh, nb);
+      collide_nodes<vh, Skip>(p, m, i, col, frc, abort_u2, mh, nb);
       for (int l = 0; l < VL / 2; ++l) mx = mh[l] > mx ? mh[l] : mx;
       i += VL / 2;
     }
   }
   if constexpr (VL >= 4) {
     typedef typename Vec<2>::vd v2;
+    if constexpr (Skip) {
+      while (i < nx && m[i] == 0) ++i;
+    }
     if (i + 2 <= nx) {
       v2 m2 = splat<v2>(0.0);
-      if (!Skip || any_fluid<2>(m + i)) collide_nodes<v2, Skip>(p, m, i, col, frc, abort_u2, m2, nb);
+      collide_nodes<v2, Skip>(p, m, i, col, frc, abort_u2, m2, nb);
       for (int l = 0; l < 2; ++l) mx = m2[l] > mx ? m2[l] : mx;
       i += 2;
     }
