@@ -129,3 +129,67 @@ def test_environment_variable_and_bfl_fallback():
     assert f.links_per_node()
     assert not g.links_per_node() and "not used with BFL" in g.startup_log()
     assert not h.links_per_node()
+
+
+# D3Q19 as in d3q19.hpp
+_C = np.array([[0, 0, 0], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1], [1, 1, 0], [-1, -1, 0],
+               [1, -1, 0], [-1, 1, 0], [1, 0, 1], [-1, 0, -1], [1, 0, -1], [-1, 0, 1], [0, 1, 1], [0, -1, -1],
+               [0, 1, -1], [0, -1, 1]])
+_W = np.array([1 / 3] + [1 / 18] * 6 + [1 / 36] * 12)
+_OPP = np.array([0, 2, 1, 4, 3, 6, 5, 8, 7, 10, 9, 12, 11, 14, 13, 16, 15, 18, 17])
+
+
+@pytest.mark.parametrize("steps_before", [3, 4])  # either AA layout at the checked step
+def test_per_node_sums_equal_a_link_by_link_reference(tmp_path, steps_before):
+    """The closed-form per-node sums (per_node_links.hpp) against the momentum exchange evaluated
+    link by link here, from the populations of a checkpoint taken just before the step: wall at
+    the link midpoint x + c_q/2, u_w = V + Omega x (d + c_q/2), f_qbar = f*_q - 6 w_q c_q.u_w,
+    F = c_q (f*_q + f_qbar - 2 w_q) - u_w (f*_q - f_qbar), T = (d + c_q/2) x F. Spheres spinning
+    and translating without moving their footprints (nothing re-flagged), one across x = 0,
+    two in contact (nodes with links to both). Tolerance 1e-12 of the largest value."""
+    n = (20, 18, 16)
+    f = _fluid(True, "periodic", shape=n, body_accel=[1e-5 * DX / DT ** 2, 0.0, 0.0], average_forces=False)
+    pos = np.array([[0.7, 6.0, 7.5], [12.0, 9.0, 8.0], [12.0, 9.0, 15.8 - 7.6]])
+    pos[2] = [12.0, 16.6, 8.3]  # touches sphere 1 (centres 7.6 apart, radii 3.9 + 3.6)
+    r = np.array([3.4, 3.9, 3.6])
+    vel = np.array([[0.01, -0.02, 0.005], [-0.015, 0.01, 0.0], [0.0, 0.004, -0.012]])
+    om = np.array([[0.004, -0.002, 0.003], [0.0, 0.005, -0.001], [-0.003, 0.0, 0.002]])
+    set_ = lambda: f.set_spheres(pos * DX, r * DX, vel=vel * DX / DT, omega=om / DT)  # noqa: E731
+    set_()
+    f.step(steps_before)
+    path = str(tmp_path / "c.ckpt")
+    f.save(path)
+    swapped = f.aa_swapped()
+    set_()
+    f.step(1)
+    PX, PY, PZ = n[0] + 2, n[1] + 2, n[2] + 2
+    N = PX * PY * PZ
+    raw = open(path, "rb").read()
+    fA = np.frombuffer(raw[len(raw) - 19 * N * 8:], dtype="<f8").reshape(19, N)
+    own = np.frombuffer(raw[len(raw) - 19 * N * 8 - 4 * N:len(raw) - 19 * N * 8], dtype="<i4")
+    off = _C[:, 0] + PX * (_C[:, 1] + PY * _C[:, 2])
+    F = np.zeros((3, 3))
+    T = np.zeros((3, 3))
+    L = np.array(n, dtype=float)
+    for k in range(n[2]):
+        for j in range(n[1]):
+            for i in range(n[0]):
+                x = (i + 1) + PX * ((j + 1) + PY * (k + 1))
+                if own[x] != -1:
+                    continue
+                for q in range(1, 19):
+                    s = own[x + off[q]]
+                    if s < 0:
+                        continue
+                    d = np.array([i + 0.5, j + 0.5, k + 0.5]) - pos[s]
+                    d -= L * np.round(d / L)  # periodic box: minimum image
+                    rb = d + 0.5 * _C[q]
+                    uw = vel[s] + np.cross(om[s], rb)
+                    fq = fA[_OPP[q], x] if swapped else fA[q, x + off[q]]  # post(x, q)
+                    fin = fq - 6 * _W[q] * (_C[q] @ uw)
+                    Fl = _C[q] * (fq + fin - 2 * _W[q]) - uw * (fq - fin)
+                    F[s] += Fl
+                    T[s] += np.cross(rb, Fl)
+    fs, ts = DX ** 4 * 1000.0 / DT ** 2, DX ** 5 * 1000.0 / DT ** 2  # lattice -> SI (rho = 1000)
+    assert np.max(np.abs(f.forces() - F * fs)) <= 1e-12 * ROUNDOFF * np.max(np.abs(F * fs))
+    assert np.max(np.abs(f.torques() - T * ts)) <= 1e-12 * ROUNDOFF * np.max(np.abs(T * ts))
