@@ -12,6 +12,10 @@ Each build runs in its own subprocess (same module name); prints max |a - b| per
 relative to the quantity's largest value; the verdict is IDENTICAL (bitwise), EQUAL TO ROUND-OFF
 (all within 1e-12 relative: e.g. the per-sphere force sums added in another order, the sphere
 links in the kernel's sweep, LBM_FUSED_LINKS=1) or DIFFERENT.
+--halfway: half-way bounce-back links instead of BFL; --b-per-node: b runs with
+LBM_PER_NODE_LINKS=1, a with 0 (e.g. --a build/python --b build/python --halfway --b-per-node:
+the per-node links against the separate pass in one build; densities at solid nodes then differ,
+the per-node path reports rho0 there).
 Also checks a version-2 checkpoint written by build a (if a writes v2) loads in build b and
 continues identically.
 """
@@ -25,11 +29,11 @@ import tempfile
 import numpy as np
 
 
-def case(steps, top, ckpt_out=None, ckpt_in=None, split=None):
+def case(steps, top, ckpt_out=None, ckpt_in=None, split=None, halfway=False):
     import lbmcore
     dx, dt = 1e-4, 1e-4
     p = lbmcore.FluidParams(nx=40, ny=36, nz=44, dx=dx, dt=dt, rho=1000.0, eta=0.5 * 1000 * dx * dx / dt / 3 * 0.6,
-                            quiet=True, interpolated_bb=True, body_accel=[2e-4 * dx / dt ** 2, 0.0, -1e-4 * dx / dt ** 2])
+                            quiet=True, interpolated_bb=not halfway, body_accel=[2e-4 * dx / dt ** 2, 0.0, -1e-4 * dx / dt ** 2])
     F = p.faces
     F[4] = lbmcore.Face.no_slip()
     F[5] = lbmcore.Face.moving_wall(0.01 * dx / dt, 0.0, 0.0) if top == "wall" else lbmcore.Face.pressure_outlet(0.0)
@@ -55,14 +59,18 @@ def case(steps, top, ckpt_out=None, ckpt_in=None, split=None):
 
 
 def child(a):
-    out = case(a.steps, a.top, a.ckpt_out, a.ckpt_in, a.split)
+    out = case(a.steps, a.top, a.ckpt_out, a.ckpt_in, a.split, a.halfway)
     with open(a.result, "w") as fp:
         json.dump(out, fp)
 
 
-def run(moddir, steps, top, result, **kw):
+def run(moddir, steps, top, result, halfway=False, per_node=None, **kw):
     env = dict(os.environ, OMP_NUM_THREADS="1", PYTHONPATH=os.path.abspath(moddir) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    if per_node is not None:
+        env["LBM_PER_NODE_LINKS"] = "1" if per_node else "0"
     cmd = [sys.executable, __file__, "--child", "--steps", str(steps), "--top", top, "--result", result]
+    if halfway:
+        cmd.append("--halfway")
     for k, v in kw.items():
         cmd += [f"--{k.replace('_', '-')}", str(v)]
     subprocess.run(cmd, env=env, check=True)
@@ -93,14 +101,19 @@ def main():
     ap.add_argument("--ckpt-out", default="")
     ap.add_argument("--ckpt-in", default="")
     ap.add_argument("--split", type=int, default=0)
+    ap.add_argument("--halfway", action="store_true", help="half-way bounce-back links instead of BFL")
+    ap.add_argument("--b-per-node", action="store_true",
+                    help="b with LBM_PER_NODE_LINKS=1, a with 0 (with --halfway: per-node links against the separate pass)")
     a = ap.parse_args()
     if a.child:
         return child(a)
     with tempfile.TemporaryDirectory() as td:
         ok = near = True
         for top in ("wall", "pressure"):
-            ra = run(a.a, a.steps, top, f"{td}/a.json")
-            rb = run(a.b, a.steps, top, f"{td}/b.json")
+            pa, pb = (False, True) if a.b_per_node else (None, None)
+            kw = dict(halfway=a.halfway)
+            ra = run(a.a, a.steps, top, f"{td}/a.json", per_node=pa, **kw)
+            rb = run(a.b, a.steps, top, f"{td}/b.json", per_node=pb, **kw)
             d = diff(ra, rb)
             print(f"top={top}, {a.steps} steps: max |a-b|: {d}")
             print(f"    relative to max |a|: " + ", ".join(f"{k} {v:.1e}" for k, v in rel(ra, d).items()))
@@ -108,8 +121,8 @@ def main():
             near = near and all(v <= ROUNDOFF for v in rel(ra, d).values())
             # checkpoint written by a at an odd step, continued by b
             split = a.steps // 2 + 1
-            run(a.a, a.steps, top, f"{td}/c.json", ckpt_out=f"{td}/ck.bin", split=split)
-            rc = run(a.b, a.steps, top, f"{td}/d.json", ckpt_in=f"{td}/ck.bin")
+            run(a.a, a.steps, top, f"{td}/c.json", ckpt_out=f"{td}/ck.bin", split=split, per_node=pa, **kw)
+            rc = run(a.b, a.steps, top, f"{td}/d.json", ckpt_in=f"{td}/ck.bin", per_node=pb, **kw)
             d = diff(ra, rc)
             print(f"top={top}: checkpoint of a at step {split}, continued by b: max |diff|: {d}")
             print(f"    relative to max |a|: " + ", ".join(f"{k} {v:.1e}" for k, v in rel(ra, d).items()))
