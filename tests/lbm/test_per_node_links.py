@@ -11,7 +11,11 @@ count, and that the environment variable and BFL fall back as documented. The ph
 path (Galilean invariance, drag, torque, conservation) is the rest of tests/lbm run with
 LBM_PER_NODE_LINKS=1.
 """
+import contextlib
+import json
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -20,19 +24,25 @@ import lbmcore
 from immersed.lbmcases import DT, DX, ROUNDOFF, params
 
 
+@contextlib.contextmanager
+def _field_decides():
+    """LBM_PER_NODE_LINKS unset while a Fluid is built (it overrides links_per_node)"""
+    old = os.environ.pop("LBM_PER_NODE_LINKS", None)
+    try:
+        yield
+    finally:
+        if old is not None:
+            os.environ["LBM_PER_NODE_LINKS"] = old
+
+
 def _fluid(per_node, top="pressure", shape=(30, 26, 40), tau=0.8, **kw):
     faces = {4: lbmcore.Face.no_slip(),
              5: lbmcore.Face.pressure_outlet(0.0) if top == "pressure" else lbmcore.Face.moving_wall(0.01 * DX / DT, 0, 0)}
     if top == "periodic":
         faces = None
     kw.setdefault("body_accel", [2e-5 * DX / DT ** 2, 0.0, -1e-5 * DX / DT ** 2])
-    old = os.environ.pop("LBM_PER_NODE_LINKS", None)  # the field decides here
-    try:
-        f = lbmcore.Fluid(params(shape, tau, faces=faces, links_per_node=per_node, **kw))
-    finally:
-        if old is not None:
-            os.environ["LBM_PER_NODE_LINKS"] = old
-    return f
+    with _field_decides():
+        return lbmcore.Fluid(params(shape, tau, faces=faces, links_per_node=per_node, **kw))
 
 
 POS = np.array([[0.5, 10.0, 15.6], [20.0, 25.5, 31.0], [14.0, 13.0, 8.0], [6.0, 6.0, 24.0], [25.0, 18.0, 36.6]])
@@ -193,3 +203,86 @@ def test_per_node_sums_equal_a_link_by_link_reference(tmp_path, steps_before):
     fs, ts = DX ** 4 * 1000.0 / DT ** 2, DX ** 5 * 1000.0 / DT ** 2  # lattice -> SI (rho = 1000)
     assert np.max(np.abs(f.forces() - F * fs)) <= 1e-12 * ROUNDOFF * np.max(np.abs(F * fs))
     assert np.max(np.abs(f.torques() - T * ts)) <= 1e-12 * ROUNDOFF * np.max(np.abs(T * ts))
+
+
+THREADS_CASE = r"""
+import json, sys
+import numpy as np
+import lbmcore
+from immersed.lbmcases import DT, DX, params
+per_node = sys.argv[1] == "1"
+# 36 x 30 x 40 = 43200 interior nodes: above the kernel's serial threshold (32768), so the
+# layers are dealt to the threads; a sphere reaches into the pressure layer (separate pass)
+f = lbmcore.Fluid(params((36, 30, 40), 0.8, faces={4: lbmcore.Face.no_slip(), 5: lbmcore.Face.pressure_outlet(0.0)},
+                         body_accel=[2e-5 * DX / DT ** 2, 0.0, 0.0], links_per_node=per_node, radius_shift=0.03,
+                         quiet=True))
+rng = np.random.default_rng(3)
+pos = np.array([[0.5, 10.0, 15.6], [20.0, 25.5, 31.0], [14.0, 13.0, 8.0], [6.0, 6.0, 24.0], [25.0, 18.0, 36.6],
+                [30.0, 5.0, 20.0], [12.0, 22.0, 20.5], [28.0, 27.0, 9.0]])
+r = np.array([3.6, 4.2, 5.1, 3.0, 3.2, 4.4, 3.8, 4.0])
+vel = rng.normal(0, 0.01, pos.shape)
+om = rng.normal(0, 0.002, pos.shape)
+for n in range(24):
+    f.set_spheres((pos + n * vel) * DX, r * DX, vel=vel * DX / DT, omega=om / DT)
+    f.step(1)
+fl = f.solid_field() == 0
+print(json.dumps({"per_node": f.links_per_node(), "rho": f.density_field()[fl].tolist(),
+                  "u": f.velocity_field()[fl].ravel().tolist(), "F": f.forces().ravel().tolist(),
+                  "T": f.torques().ravel().tolist()}))
+"""
+
+
+def _threads_run(per_node, threads):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    env.pop("LBM_PER_NODE_LINKS", None)
+    out = subprocess.run([sys.executable, "-c", THREADS_CASE, "1" if per_node else "0"], env=env,
+                         capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    return {k: np.array(v) for k, v in json.loads(out.stdout.strip().splitlines()[-1]).items()}
+
+
+def test_per_node_with_threads():
+    """The per-node links with 1 and 2 threads on a lattice large enough to run the kernel in
+    parallel: every node's update and every link's bounced population are computed alike
+    whichever thread takes the layer, so the fields at fluid nodes are bitwise those of 1 thread
+    (a race between a link and the kernel, or a solid lane's store, would break this); the
+    forces agree to round-off (per-thread sums); 2 threads twice: bitwise the same; and the
+    fields equal the separate half-way pass with 2 threads to round-off."""
+    a1, a2, b2 = _threads_run(True, 1), _threads_run(True, 2), _threads_run(True, 2)
+    ref = _threads_run(False, 2)
+    assert a1["per_node"] and a2["per_node"] and not ref["per_node"]
+    for k in ("rho", "u"):
+        assert np.array_equal(a1[k], a2[k]), k
+        assert np.max(np.abs(a2[k] - ref[k])) <= 1e-13 * ROUNDOFF * np.max(np.abs(ref[k])), k
+    for k in ("rho", "u", "F", "T"):
+        assert np.array_equal(a2[k], b2[k]), k
+    for k in ("F", "T"):
+        assert np.max(np.abs(a1[k] - a2[k])) <= 1e-13 * ROUNDOFF * np.max(np.abs(a1[k])), k
+
+
+def test_per_node_with_a_pressure_face_on_x():
+    """A pressure face on x must see every layer's links before the kernel: all layers then take
+    the links before the faces (same per-node expressions, solid nodes still not updated), and
+    the fields equal the separate half-way pass to round-off, the forces of translating spheres too."""
+    faces = {0: lbmcore.Face.pressure_outlet(0.02), 1: lbmcore.Face.pressure_outlet(0.0),
+             4: lbmcore.Face.no_slip(), 5: lbmcore.Face.no_slip()}
+    pos = np.array([[8.0, 10.0, 12.6], [20.0, 21.5, 20.0], [26.0, 6.0, 8.0]])
+    r = np.array([3.6, 4.2, 3.1])
+    vel = np.array([[0.01, -0.004, 0.0], [0.0, 0.02, 0.003], [-0.015, 0.0, 0.002]])
+    res = []
+    for per_node in (False, True):
+        with _field_decides():
+            f = lbmcore.Fluid(params((30, 26, 30), 0.8, faces=faces, links_per_node=per_node, radius_shift=0.03))
+        for it in range(20):
+            f.set_spheres((pos + it * vel) * DX, r * DX, vel=vel * DX / DT)
+            f.step(1)
+        res.append(f)
+    a, b = res
+    assert not a.links_per_node() and b.links_per_node()
+    assert "in a separate pass (per-node mode" in b.startup_log()
+    fl = a.solid_field() == 0
+    tol = 1e-13 * ROUNDOFF
+    for get in ("density_field", "velocity_field"):
+        x, y = getattr(a, get)(), getattr(b, get)()
+        assert _rel(x[fl], y[fl]) <= tol, get
+    assert _rel(a.forces(), b.forces()) <= tol
