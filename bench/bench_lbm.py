@@ -12,13 +12,15 @@ interleaved repeat by repeat (the host is shared and noisy: only same-process ra
     the copy rate, and fractions above 100 % of it came out.
   * our kernel, 60 x 60 x 350 nodes, no-slip bottom, constant-pressure top, x/y periodic:
     fluid only, and with 1000 moving spheres (d/dx = 10, BCC, solid fraction ~0.6 in the
-    lower 70 %, positions changed every step, BFL links).
+    lower 70 %, positions changed every step, BFL links; --links bfl,halfway,halfway-per-node: each
+    variant on its own copy of the bed, interleaved, one table row each).
   * lbmpy's generated D3Q19 TRT kernel (bench/lbmpy_kernel.py) on the same box, variants
     {aa, pull} x {AVX-512, AVX} (pystencils' explicit SIMD), the best one is compared.
 
   make bench-venv      # once: lbmpy + pystencils pinned (bench/requirements-lbmpy.txt) in build/bench-venv
   containers/run build/bench-venv/bin/python bench/bench_lbm.py [--repeats 5] [--steps 10] [--threads 1,2]
       [--module-dir build/python] [--no-lbmpy] [--variants aa:avx512,aa:avx,pull:avx512,pull:avx]
+      [--links bfl,halfway,halfway-per-node]
 Without lbmpy importable the script stops and names that command (--no-lbmpy: skip the comparison).
 Threads via OMP_NUM_THREADS (set before lbmcore/lbmpy load), so the script runs one child
 process per thread count. Prints a markdown table; --json FILE also writes the raw numbers.
