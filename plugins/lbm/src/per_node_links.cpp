@@ -11,26 +11,46 @@ namespace lbm {
 
 namespace {
 
-struct NodeSums {  // the link sums of one node and one sphere (per_node_links.hpp)
-  double S0 = 0, S1 = 0, S2 = 0, D = 0, C0 = 0, C1 = 0, C2 = 0;
-  double Mxx = 0, Myy = 0, Mzz = 0, Mxy = 0, Mxz = 0, Myz = 0;
+// The link sums of one node and one sphere (per_node_links.hpp) in four 4-wide vectors, so that
+// a link adds into them with five vector operations and they stay in registers:
+// S = (S0, S1, S2, -), CD = (C0, C1, C2, D), Md = (Mxx, Myy, Mzz, -), Mo = (Mxy, Mxz, Myz, -).
+typedef double v4d __attribute__((vector_size(32)));
+struct NodeSums {
+  v4d S = {0, 0, 0, 0}, CD = {0, 0, 0, 0}, Md = {0, 0, 0, 0}, Mo = {0, 0, 0, 0};
 };
+struct DirTab {  // per direction q: (cx, cy, cz, 1) and (cx cy, cx cz, cy cz, 0)
+  v4d c[d3q19::Q], co[d3q19::Q];
+  DirTab() {
+    using namespace d3q19;
+    for (int q = 0; q < Q; ++q) {
+      c[q] = v4d{double(cx[q]), double(cy[q]), double(cz[q]), 1.0};
+      co[q] = v4d{double(cx[q] * cy[q]), double(cx[q] * cz[q]), double(cy[q] * cz[q]), 0.0};
+    }
+  }
+};
+const DirTab& dir_tab() {
+  static const DirTab t;
+  return t;
+}
 
 // force and torque of one node's links to sphere s from its sums, added to acc
 LBM_INLINE void flush(const NodeSums& a, const double d[3], const double u[3], const double W[3], double* A) {
-  const double F0 = a.S0 - a.D * u[0] - 0.5 * (W[1] * a.C2 - W[2] * a.C1);
-  const double F1 = a.S1 - a.D * u[1] - 0.5 * (W[2] * a.C0 - W[0] * a.C2);
-  const double F2 = a.S2 - a.D * u[2] - 0.5 * (W[0] * a.C1 - W[1] * a.C0);
-  const double tr = a.Mxx + a.Myy + a.Mzz;
-  const double MW0 = a.Mxx * W[0] + a.Mxy * W[1] + a.Mxz * W[2];
-  const double MW1 = a.Mxy * W[0] + a.Myy * W[1] + a.Myz * W[2];
-  const double MW2 = a.Mxz * W[0] + a.Myz * W[1] + a.Mzz * W[2];
+  const double S0 = a.S[0], S1 = a.S[1], S2 = a.S[2];
+  const double C0 = a.CD[0], C1 = a.CD[1], C2 = a.CD[2], D = a.CD[3];
+  const double Mxx = a.Md[0], Myy = a.Md[1], Mzz = a.Md[2], Mxy = a.Mo[0], Mxz = a.Mo[1], Myz = a.Mo[2];
+  const double F0 = S0 - D * u[0] - 0.5 * (W[1] * C2 - W[2] * C1);
+  const double F1 = S1 - D * u[1] - 0.5 * (W[2] * C0 - W[0] * C2);
+  const double F2 = S2 - D * u[2] - 0.5 * (W[0] * C1 - W[1] * C0);
+  const double tr = Mxx + Myy + Mzz;
+  const double MW0 = Mxx * W[0] + Mxy * W[1] + Mxz * W[2];
+  const double MW1 = Mxy * W[0] + Myy * W[1] + Myz * W[2];
+  const double MW2 = Mxz * W[0] + Myz * W[1] + Mzz * W[2];
   A[0] += F0;
   A[1] += F1;
   A[2] += F2;
-  A[3] += d[1] * F2 - d[2] * F1 - 0.5 * (a.C1 * u[2] - a.C2 * u[1]) - 0.25 * (W[0] * tr - MW0);
-  A[4] += d[2] * F0 - d[0] * F2 - 0.5 * (a.C2 * u[0] - a.C0 * u[2]) - 0.25 * (W[1] * tr - MW1);
-  A[5] += d[0] * F1 - d[1] * F0 - 0.5 * (a.C0 * u[1] - a.C1 * u[0]) - 0.25 * (W[2] * tr - MW2);
+  A[3] += d[1] * F2 - d[2] * F1 - 0.5 * (C1 * u[2] - C2 * u[1]) - 0.25 * (W[0] * tr - MW0);
+  A[4] += d[2] * F0 - d[0] * F2 - 0.5 * (C2 * u[0] - C0 * u[2]) - 0.25 * (W[1] * tr - MW1);
+  A[5] += d[0] * F1 - d[1] * F0 - 0.5 * (C0 * u[1] - C1 * u[0]) - 0.25 * (W[2] * tr - MW2);
 }
 
 // The fluid nodes with links of rows j0 .. j1 - 1 of a layer (branch-free compaction), and a
@@ -94,6 +114,7 @@ LBM_INLINE void rows_impl(const SphereLinkRows::Ctx& c, int k, int j0, int j1, d
   const std::int32_t* __restrict__ own = c.own;
   const SphereLinkRows::Tab& T = c.tab;
   const SphereLinkRows::SoA& S = c.soa;
+  const DirTab& DT = dir_tab();
   const double inf = __builtin_inf();
   const double hw[3] = {c.per[0] ? c.hL[0] : inf, c.per[1] ? c.hL[1] : inf, c.per[2] ? c.hL[2] : inf};
   const double pz = k + 0.5;
@@ -133,26 +154,21 @@ LBM_INLINE void rows_impl(const SphereLinkRows::Ctx& c, int k, int j0, int j1, d
         const double fin = fq - dl;
         pop_set(f, x + T.pullb[q], opp[q], fin);  // the slot x pulls along qbar
         const double sm = fq + fin - T.w2[q];
-        a.S0 += c0 * sm;
-        a.S1 += c1 * sm;
-        a.S2 += c2 * sm;
-        a.D += dl;
-        const double e0 = c0 * dl, e1 = c1 * dl, e2 = c2 * dl;
-        a.C0 += e0;
-        a.C1 += e1;
-        a.C2 += e2;
-        a.Mxx += e0 * c0;
-        a.Myy += e1 * c1;
-        a.Mzz += e2 * c2;
-        a.Mxy += e0 * c1;
-        a.Mxz += e0 * c2;
-        a.Myz += e1 * c2;
+        const v4d cq = DT.c[q], e = cq * dl;
+        a.S += cq * sm;
+        a.CD += e;
+        a.Md += e * cq;
+        a.Mo += DT.co[q] * dl;
       } while (m);
       flush(a, d, u, W, acc + kA * cur);
     }
   }
 }
 
+__attribute__((target("arch=x86-64-v4"))) void rows_v4(const SphereLinkRows::Ctx& c, int k, int j0, int j1,
+                                                        double* acc) {
+  rows_impl(c, k, j0, j1, acc);  // 32 vector registers: the node sums and the sphere data stay in them
+}
 __attribute__((target("arch=x86-64-v3"))) void rows_v3(const SphereLinkRows::Ctx& c, int k, int j0, int j1,
                                                         double* acc) {
   rows_impl(c, k, j0, j1, acc);
@@ -162,7 +178,7 @@ void rows_v2(const SphereLinkRows::Ctx& c, int k, int j0, int j1, double* acc) {
 }  // namespace
 
 void (*per_node_link_rows_fn())(const SphereLinkRows::Ctx& c, int k, int j0, int j1, double* acc) {
-  return pick_isa(&rows_v3, &rows_v3, &rows_v2);  // scalar code: AVX-512 adds nothing but FMA
+  return pick_isa(&rows_v4, &rows_v3, &rows_v2);
 }
 
 }  // namespace lbm
