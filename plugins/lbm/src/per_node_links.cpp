@@ -65,7 +65,8 @@ struct LinkNode {
 };
 struct NodeList {
   std::vector<LinkNode> v;
-  int n = 0, k = -1, j0 = -1;  // the rows listed: j0 .. of layer k
+  int n = 0, k = -1, j0 = -1;  // the rows listed: j0 .. of layer k of the populations f
+  const pop_t* f = nullptr;
 };
 LBM_INLINE void list_rows(const SphereLinkRows::Ctx& c, int k, int j0, int j1, NodeList& L) {
   const Geometry& g = *c.g;
@@ -93,6 +94,7 @@ LBM_INLINE void list_rows(const SphereLinkRows::Ctx& c, int k, int j0, int j1, N
   L.n = n;
   L.k = k;
   L.j0 = j0;
+  L.f = c.f;
 }
 NodeList* node_lists() {  // per thread: the current block's list and the next one's
   static thread_local NodeList L[2];
@@ -104,7 +106,7 @@ LBM_INLINE void rows_impl(const SphereLinkRows::Ctx& c, int k, int j0, int j1, d
   using namespace d3q19;
   const Geometry& g = *c.g;
   NodeList* NL = node_lists();
-  if (!(NL[1].k == k && NL[1].j0 == j0)) list_rows(c, k, j0, j1, NL[1]);  // not listed ahead
+  if (!(NL[1].k == k && NL[1].j0 == j0 && NL[1].f == c.f)) list_rows(c, k, j0, j1, NL[1]);  // not listed ahead
   std::swap(NL[0], NL[1]);  // NL[0]: these rows
   const int jn = j1 + (j1 - j0) < g.ny ? j1 + (j1 - j0) : g.ny;
   if (j1 < g.ny) list_rows(c, k, j1, jn, NL[1]);  // the next block, ahead
@@ -119,49 +121,47 @@ LBM_INLINE void rows_impl(const SphereLinkRows::Ctx& c, int k, int j0, int j1, d
   const double hw[3] = {c.per[0] ? c.hL[0] : inf, c.per[1] ? c.hL[1] : inf, c.per[2] ? c.hL[2] : inf};
   const double pz = k + 0.5;
   for (int t = 0; t < L.n; ++t) {
-    {
-      const LinkNode& nd = L.v[t];
-      std::uint32_t m = nd.m;
-      const long x = nd.x;
-      const int i = nd.i, j = nd.j;
-      int cur = -1;
-      double d[3] = {0, 0, 0}, u[3] = {0, 0, 0}, W[3] = {0, 0, 0};
-      NodeSums a;
-      do {
-        const int q = __builtin_ctz(m);
-        m &= m - 1u;
-        const int s = own[x + T.off[q]];
-        if (s != cur) {  // the first link of the node, or one to another sphere
-          if (cur >= 0) flush(a, d, u, W, acc + kA * cur);
-          cur = s;
-          a = NodeSums{};
-          const double p[3] = {i + 0.5, j + 0.5, pz}, X[3] = {S.x[s], S.y[s], S.z[s]};
-          for (int ax = 0; ax < 3; ++ax) {  // node - centre, minimum image along periodic axes
-            double v = p[ax] - X[ax];
-            v += (v < -hw[ax] ? c.Ln[ax] : 0.0) - (v > hw[ax] ? c.Ln[ax] : 0.0);
-            d[ax] = v;
-          }
-          W[0] = S.wx[s];
-          W[1] = S.wy[s];
-          W[2] = S.wz[s];
-          u[0] = S.vx[s] + W[1] * d[2] - W[2] * d[1];
-          u[1] = S.vy[s] + W[2] * d[0] - W[0] * d[2];
-          u[2] = S.vz[s] + W[0] * d[1] - W[1] * d[0];
+    const LinkNode& nd = L.v[t];
+    std::uint32_t m = nd.m;
+    const long x = nd.x;
+    const int i = nd.i, j = nd.j;
+    int cur = -1;
+    double d[3] = {0, 0, 0}, u[3] = {0, 0, 0}, W[3] = {0, 0, 0};
+    NodeSums a;
+    do {
+      const int q = __builtin_ctz(m);
+      m &= m - 1u;
+      const int s = own[x + T.off[q]];
+      if (s != cur) {  // the first link of the node, or one to another sphere
+        if (cur >= 0) flush(a, d, u, W, acc + kA * cur);
+        cur = s;
+        a = NodeSums{};
+        const double p[3] = {i + 0.5, j + 0.5, pz}, X[3] = {S.x[s], S.y[s], S.z[s]};
+        for (int ax = 0; ax < 3; ++ax) {  // node - centre, minimum image along periodic axes
+          double v = p[ax] - X[ax];
+          v += (v < -hw[ax] ? c.Ln[ax] : 0.0) - (v > hw[ax] ? c.Ln[ax] : 0.0);
+          d[ax] = v;
         }
-        const double c0 = T.cx[q], c1 = T.cy[q], c2 = T.cz[q];
-        const double fq = pop_get(f, x + T.post[q], q);  // f*_q(x)
-        const double dl = T.w6[q] * (c0 * u[0] + c1 * u[1] + c2 * u[2]);  // f*_q - f_qbar
-        const double fin = fq - dl;
-        pop_set(f, x + T.pullb[q], opp[q], fin);  // the slot x pulls along qbar
-        const double sm = fq + fin - T.w2[q];
-        const v4d cq = DT.c[q], e = cq * dl;
-        a.S += cq * sm;
-        a.CD += e;
-        a.Md += e * cq;
-        a.Mo += DT.co[q] * dl;
-      } while (m);
-      flush(a, d, u, W, acc + kA * cur);
-    }
+        W[0] = S.wx[s];
+        W[1] = S.wy[s];
+        W[2] = S.wz[s];
+        u[0] = S.vx[s] + W[1] * d[2] - W[2] * d[1];
+        u[1] = S.vy[s] + W[2] * d[0] - W[0] * d[2];
+        u[2] = S.vz[s] + W[0] * d[1] - W[1] * d[0];
+      }
+      const double c0 = T.cx[q], c1 = T.cy[q], c2 = T.cz[q];
+      const double fq = pop_get(f, x + T.post[q], q);  // f*_q(x)
+      const double dl = T.w6[q] * (c0 * u[0] + c1 * u[1] + c2 * u[2]);  // f*_q - f_qbar
+      const double fin = fq - dl;
+      pop_set(f, x + T.pullb[q], opp[q], fin);  // the slot x pulls along qbar
+      const double sm = fq + fin - T.w2[q];
+      const v4d cq = DT.c[q], e = cq * dl;
+      a.S += cq * sm;
+      a.CD += e;
+      a.Md += e * cq;
+      a.Mo += DT.co[q] * dl;
+    } while (m);
+    flush(a, d, u, W, acc + kA * cur);
   }
 }
 
