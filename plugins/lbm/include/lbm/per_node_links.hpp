@@ -13,8 +13,11 @@
 //   M = sum delta_q c_q c_q^T:
 //   F = S - D u_x - (Omega x C)/2,
 //   T = d x F - (C x u_x)/2 - (Omega tr M - M Omega)/4,
-// so that a link costs one load, one store and a dozen additions; the sphere's data are read
-// once per node (again only where a node's links reach another sphere). Force and torque
+// so that a link costs one load, one store and a few vector additions into the sums; the
+// sphere's data are read once per node (again only where a node's links reach another sphere).
+// The slots a link touches lie with the solid node, which no kernel update brings into the
+// cache: the link nodes of the next row block are listed and their slots prefetched before the
+// current block's links are applied (per thread, keyed by layer, first row and populations). Force and torque
 // differ from the separate pass (wall point x + qf c_q) only by the wall velocity's
 // Omega x (qf - 1/2) c_q and the lever arm's (qf - 1/2) c_q, terms of order delta u ~ w u^2.
 // acc: Fx Fy Fz Tx Ty Tz per sphere (SphereLinkRows::kAcc apart), this thread's, in node order.
