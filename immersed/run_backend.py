@@ -15,6 +15,11 @@ outputs, never the checkpoints, and the next attempt resumes). A checkpoint that
 to another run (another bed, theta or physics parameter: the driver refuses it with exit
 status 65, immersed/runident.py) is not resumed: the run starts again from the bed (the
 driver then removes the old checkpoint and outputs).
+
+It dies with the process that started it (snakemake: the rule execs it, so that is its
+parent) and takes the backend with it: a killed workflow leaves no run writing into the run
+folder (PR_SET_PDEATHSIG on Linux). The rule appends to its log (a rerun never truncates
+the log of a run that is still going); each attempt starts with a dated line.
 """
 from __future__ import annotations
 
@@ -22,8 +27,10 @@ import argparse
 import json
 import os
 import shlex
+import signal
 import subprocess
 import sys
+import time
 
 from immersed.runident import CHECKPOINT_MISMATCH   # the driver's exit status: the checkpoint belongs to another run
 from immersed.runident import RAW_FILES
@@ -87,6 +94,34 @@ def check_outputs(out: str) -> str | None:
     return None
 
 
+def die_with_parent(sig=signal.SIGTERM) -> None:
+    """Ask the kernel to send `sig` to this process when its parent dies (Linux; elsewhere
+    nothing)."""
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(sig))     # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _call(cmd) -> int:
+    """Run the backend; it is killed if this process dies (its own PR_SET_PDEATHSIG), and
+    terminated if this process is (SIGTERM, SIGINT, SIGHUP forwarded, then this one exits)."""
+    p = subprocess.Popen(cmd, preexec_fn=lambda: die_with_parent(signal.SIGKILL))
+    stopped = []
+
+    def stop(signum, frame):   # forward; the wait below returns when the backend has exited
+        stopped.append(signum)
+        p.terminate()
+    for s in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(s, stop)
+    rc = p.wait()
+    if stopped:
+        print(f"run_backend.py: stopped by signal {stopped[0]}: the backend exited with {rc}", file=sys.stderr)
+        sys.exit(128 + stopped[0])
+    return rc
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="run_backend.py", description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -96,18 +131,20 @@ def main(argv=None) -> int:
     ap.add_argument("--theta", required=True)
     ap.add_argument("--out", required=True)
     a = ap.parse_args(argv)
+    die_with_parent()
+    print(f"run_backend.py: {time.strftime('%Y-%m-%d %H:%M:%S')} pid {os.getpid()}", flush=True)
     os.makedirs(a.out, exist_ok=True)
     ck = find_checkpoint(a.out)
     print(f"run_backend.py: {a.backend} {a.out}: " + (f"resuming from {ck}" if ck else "fresh start"),
           flush=True)
     cmd = backend_argv(a.backend, a.bed, a.profile, a.theta, a.out, ck is not None)
     print("run_backend.py: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
-    rc = subprocess.call(cmd)
+    rc = _call(cmd)
     if rc == CHECKPOINT_MISMATCH and "--resume" in cmd:
         print(f"run_backend.py: the checkpoint in {a.out} belongs to another run: starting from the bed", flush=True)
         cmd = backend_argv(a.backend, a.bed, a.profile, a.theta, a.out, False)
         print("run_backend.py: " + " ".join(shlex.quote(c) for c in cmd), flush=True)
-        rc = subprocess.call(cmd)
+        rc = _call(cmd)
     if rc != 0:
         print(f"run_backend.py: error: backend exited with status {rc}", file=sys.stderr)
         return rc

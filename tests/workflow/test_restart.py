@@ -142,3 +142,44 @@ def test_identity_without_a_parameter_added_later_means_its_old_behaviour(tmp_pa
     assert runident.differences(tmp_path, off) == ["pre_relax: checkpoint None, now False"]
     assert runident.differences(tmp_path, now | {"parameters": {**now["parameters"], "eta": 0.005}}) == [
         "eta: checkpoint 0.0025, now 0.005"]
+
+
+SLEEPER = r'''
+import os, sys, time
+out = sys.argv[sys.argv.index("--out") + 1]
+os.makedirs(out, exist_ok=True)
+open(os.path.join(out, "backend.pid"), "w").write(str(os.getpid()))
+time.sleep(120)
+'''
+
+
+def test_a_killed_workflow_leaves_no_backend_running(tmp_path):
+    """run_backend dies with its parent (snakemake execs it) and takes the backend with it: a
+    workflow killed with SIGKILL used to leave its run writing into the run folder."""
+    import signal
+    import subprocess
+    import time
+    out = tmp_path / "run"
+    fake = tmp_path / "fake_yade.py"
+    fake.write_text(SLEEPER)
+    env = dict(os.environ, IMMERSED_YADE=f"{sys.executable} {fake}")
+    # the parent stands in for snakemake: it starts run_backend and is then killed
+    parent = subprocess.Popen([sys.executable, "-c", "import subprocess, sys; subprocess.run(sys.argv[1:])",
+                               sys.executable, run_backend.__file__, "--backend", "yade", "--bed", "b.parquet",
+                               "--profile", "smoke", "--theta", "26", "--out", str(out)], env=env)
+    for _ in range(200):
+        if (out / "backend.pid").exists() and (out / "backend.pid").read_text():
+            break
+        time.sleep(0.05)
+    pid = int((out / "backend.pid").read_text())
+    parent.send_signal(signal.SIGKILL)
+    parent.wait()
+    for _ in range(100):
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        os.kill(pid, signal.SIGKILL)
+        raise AssertionError("the backend outlived the killed workflow")

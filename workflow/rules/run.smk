@@ -26,6 +26,6 @@ if not FROM_RECORDS:   # config inputs: records: the records are the inputs, not
             mem_mb=res("run", "mem_mb", 8000),
             runtime=res("run", "runtime", 1440),
         shell:
-            "OMP_NUM_THREADS={threads} python -m immersed.run_backend --backend {wildcards.backend}"
+            "OMP_NUM_THREADS={threads} exec python -m immersed.run_backend --backend {wildcards.backend}"
             " --bed {input.bed} --profile {params.run_profile} --theta {wildcards.theta}"
-            " --out {params.out} > {log} 2>&1"
+            " --out {params.out} >> {log} 2>&1"
