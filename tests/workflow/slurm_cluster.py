@@ -34,6 +34,14 @@ def available(conf_dir: str = CONF_DIR) -> str | None:
         return f"{conf_dir}/slurm.conf exists (a real cluster's configuration): not overwritten"
     if not os.access(conf_dir if os.path.isdir(conf_dir) else os.path.dirname(conf_dir), os.W_OK):
         return f"{conf_dir} is not writable (containers/run makes it a private tmpfs)"
+    try:
+        devices = [l.split(":")[0].strip() for l in open("/proc/net/dev").read().splitlines()[2:]]
+    except OSError:
+        devices = []
+    if devices == ["lo"]:
+        # glibc's AI_ADDRCONFIG ignores the loopback: slurmctld and slurmd find no address to listen on
+        return ("this network namespace has only a loopback device, where the SLURM daemons cannot listen: "
+                "run with IMMERSED_NETWORK=1 containers/run ...")
     return None
 
 

@@ -3,7 +3,7 @@ slurmctld + slurmd of Debian's slurm-wlm, started and stopped here) runs the smo
 through the project's SLURM profile without Apptainer (workflow/profiles/slurm-native),
 snakemake-executor-plugin-slurm submitting every job with sbatch. Slow (~15-25 min on 2 cores):
 
-    containers/run python -m pytest -m slow tests/workflow/test_slurm_local.py
+    IMMERSED_NETWORK=1 containers/run python -m pytest -m slow tests/workflow/test_slurm_local.py
 
 Checks: snakemake ends with 0; the report and every figure of the smoke config exist; every
 job went through SLURM (the plugin names its jobs after the run's id: squeue lists them with
