@@ -59,8 +59,11 @@ def verdict(t, vx_cm, g: float, d: float) -> str:
 
 
 def law_of(run: dict) -> str:
+    """The contact law and the weight the grains carry (buoyant: (1 - rho_f / rho_s) g; a
+    control with rho_f ~ 0 carries its full weight, like the dry tilting test)."""
     P = run["parameters"]
-    return f"kn {P['kn']:.3g} N/m, gamma_n {P['gamma_n']:.3g}, mu_s {P['mu_s']:g}"
+    w = 1.0 - P.get("rho_f", 1000.0) / P.get("rho_s", 2600.0)
+    return f"kn {P['kn']:.3g} N/m, gamma_n {P['gamma_n']:.3g}, mu_s {P['mu_s']:g}, weight {w:.3g} g"
 
 
 def summarise(folder: str) -> dict:
