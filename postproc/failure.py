@@ -19,8 +19,15 @@ Windows
 * **Early creep window** ``[t_transient, t_transient + early_s]``: decides the regime and
   gives tan psi+ (below).
 * **Creep window** ``[t_transient, t_creep_end]`` with t_creep_end = t_trig (else t_fail)
-  for a bed that fails, the end of the record otherwise: the creep averages (<R>,
-  Figs. 11, 12, 15, 16) use it.
+  for a bed that fails, t_stop for a bed that stops (below), the end of the record
+  otherwise (undecided: still creeping): the creep averages (<R>, t_c, Figs. 11, 12, 15,
+  16) use it. A bed that stops creeps no more after t_stop: the rest that follows is
+  not creep, and a record that runs on at rest does not change its creep averages.
+* **Stop** t_stop (a bed that stops, fails = 0): the first sample of the final rest, i.e.
+  the sample after the last one whose running median of |eps_dot_zx| is at least
+  ``arrest_ratio`` times the creep reference of step 2 (the median |eps_dot_zx| of the
+  moving samples of the early window); t_transient when no sample reaches it. It depends
+  on the record up to the last motion only.
 * **Peak dilatancy** tan psi+ is the largest filtered tan psi over the moving samples of
   the early creep window, for every regime: the dilatancy of the first slip after the
   tilt, while nu is still nu_0 (the argument of Eq. 13). Not the peak over the whole
@@ -100,6 +107,16 @@ significant dilation follows it (nu_s never falls more than delta below its valu
 the crossing: a crossing in the noise of a creep that goes on dilating is not the
 trigger) and (b) the bed fails after it (step 2). NaN for beds that do not fail, for
 loose, neutral and resting beds, and when psi never crosses zero in the settled part.
+
+Literal trigger, t_trig_first (the paper's words taken literally)
+-----------------------------------------------------------------
+The paper's trigger read to the letter: the first return of psi to zero after the tilt
+transient, i.e. the first downward zero crossing of the same filtered tan psi after the
+creep onset, linearly interpolated, with neither condition (a) nor (b): the crossing may
+lie in the noise of a creep that dilates further, and the bed need not fail after it.
+Reported for every dense bed with a creep onset (NaN when psi never returns to zero),
+with eps_zx_trig_first and nu_trig_first, beside the robust t_trig (step 4) that the
+model fits and figures use. t_trig_first <= t_trig wherever both exist.
 """
 from __future__ import annotations
 
@@ -110,7 +127,7 @@ import numpy as np
 from .observables import running_median
 
 __all__ = ["Rules", "RULES", "transient_time", "window_samples", "creep_regime",
-           "settled", "fails_after", "analyse_failure", "REGIMES"]
+           "settled", "fails_after", "stop_time", "analyse_failure", "REGIMES"]
 
 REGIMES = ("dense", "loose", "neutral", "rest")
 
@@ -262,14 +279,16 @@ def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
     """Steps 1-4 of the module docstring on a time-series table ``ts`` (columns t, eps_dot_zx,
     eps_zx, eps_zz, tan_psi, nu; p_f0 optional). Returns a dict: regime, fails (1/0/NaN),
     t_transient, t_early_end, t_onset, tan_psi_plus, tan_psi_early, dnu_early, p_f0_early,
-    dilation, t_fail, nu_fail, eps_zx_fail, t_trig, nu_trig, eps_zx_trig, t_creep_end."""
+    dilation, t_fail, nu_fail, eps_zx_fail, t_trig, nu_trig, eps_zx_trig, t_trig_first,
+    nu_trig_first, eps_zx_trig_first (the literal trigger), t_stop, t_creep_end."""
     t = np.asarray(ts["t"], float)
     n = len(t)
     nan = np.nan
     out = {"regime": "rest", "fails": nan, "t_transient": nan, "t_early_end": nan, "t_onset": nan,
            "tan_psi_plus": nan, "tan_psi_early": nan, "dnu_early": nan, "p_f0_early": nan,
            "deps_zx_early": nan, "dilation": nan, "t_fail": nan, "nu_fail": nan, "eps_zx_fail": nan,
-           "t_trig": nan, "nu_trig": nan, "eps_zx_trig": nan, "t_creep_end": nan}
+           "t_trig": nan, "nu_trig": nan, "eps_zx_trig": nan, "t_trig_first": nan, "nu_trig_first": nan,
+           "eps_zx_trig_first": nan, "t_stop": nan, "t_creep_end": nan}
     if n < 3:
         return out
     t_tr = transient_time(meta, rules)
@@ -300,8 +319,32 @@ def analyse_failure(ts, meta: dict | None = None, rules: Rules = RULES) -> dict:
     return out
 
 
+def stop_time(t, g, gm, moving, i0: int, i1: int, rules: Rules = RULES) -> float:
+    """t_stop of the module docstring: the first sample after the last one (from i0) whose
+    running median gm of |eps_dot_zx| is at least arrest_ratio times the creep reference
+    (median of g over the moving samples of the early window i0..i1, as fails_after at
+    i1); t[i0] when none is."""
+    seg = g[i0: i1 + 1]
+    if moving is not None and np.any(moving[i0: i1 + 1]):
+        seg = seg[moving[i0: i1 + 1]]
+    ref = float(np.nanmedian(seg))
+    above = np.flatnonzero(np.nan_to_num(gm[i0:], nan=0.0) >= rules.arrest_ratio * ref) if ref > 0 else []
+    if not len(above):
+        return float(t[i0])
+    return float(t[min(len(t) - 1, i0 + int(above[-1]) + 1)])
+
+
 def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules):
-    """Steps 2-4 of analyse_failure, after the regime (step 1)."""
+    """Steps 2-4 of analyse_failure, after the regime (step 1); the creep window's end."""
+    out = _outcome(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules)
+    if out["fails"] == 0.0:     # a bed that stops: its creep ends where it stops
+        out["t_stop"] = stop_time(t, g, gm, moving, i0, i1, rules)
+        out["t_creep_end"] = out["t_stop"]
+    return out
+
+
+def _outcome(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, rules):
+    """Steps 2-4 of analyse_failure and the literal trigger."""
     if out["regime"] != "dense":
         if out["regime"] != "rest":
             out["fails"] = fails_after(g, gm, i1, i0, w, n_conf, rules, moving)
@@ -311,6 +354,12 @@ def _classified(out, t, f, nu, ezx, pf, g, gm, moving, nu_s, i0, i1, w, n_conf, 
     on = np.flatnonzero(np.nan_to_num(f[i0:], nan=-np.inf) > rules.tan_psi_noise)
     i_on = i0 + int(on[0]) if len(on) else i0
     out["t_onset"] = float(t[i_on])
+    if len(on):   # the literal trigger: the first return of psi to zero after the onset
+        for a, b, frac in _crossings(f, i_on):
+            tc = float(t[a] + (t[b] - t[a]) * frac)
+            out |= {"t_trig_first": tc, "nu_trig_first": float(np.interp(tc, t, nu)),
+                    "eps_zx_trig_first": float(np.interp(tc, t, ezx))}
+            break
     st = settled(nu_s, i0, rules)
     out["dilation"] = st["dilation"]
     if st["dilation"] <= rules.nu_noise:     # "dense" by its early dilatancy, but nu does not drop

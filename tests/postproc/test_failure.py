@@ -189,3 +189,59 @@ def test_window_samples():
     assert failure.window_samples(np.arange(0, 1, 1e-3), 0.009) == 9
     assert failure.window_samples(np.arange(0, 1, 2e-3), 0.009) == 5
     assert failure.window_samples(np.arange(0, 1, 1e-2), 0.009) == 3
+
+
+def _creep_then_stop(t_end, t_stop=0.2):
+    """A dense bed creeping (tan psi 0.1, suction -20 Pa) that stops at t_stop (its shear rate
+    decays with a 5 ms time constant to 1e-6 of the creep rate; the suction with it), then
+    rests to t_end."""
+    t = np.arange(0, t_end, DT)
+    gd = np.where(t < t_stop, 1.0, 1e-6 + np.exp(-(t - t_stop) / 0.005))
+    return record(t, gd, np.full(len(t), 0.1), K=200.0, psi_noise=0.01)
+
+
+def test_a_bed_that_stops_creeps_until_it_stops():
+    """The creep window of a bed that stops ends where it stops (t_stop, within the 9-sample
+    filter and the decay to 1/10 of the creep rate: 0.2-0.225 s), not at the end of the
+    record, and the same bed recorded 0.6 s or 2 s gives the same t_stop and the same
+    creep averages <R>, t_c (the rest after the stop is not creep: it has p_f(0) = 0, R =
+    1, and averaged in it drags <R> towards 1 and t_c up, the more the longer the record)."""
+    from types import SimpleNamespace
+    from postproc import run_summary, synthetic
+    meta = synthetic.base_meta(nu_0=0.62, theta_deg=26.0)
+    out = []
+    for t_end in (0.6, 2.0):
+        ts = _creep_then_stop(t_end)
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "dense" and r["fails"] == 0.0 and np.isnan(r["t_trig"]), r
+        assert 0.2 <= r["t_stop"] < 0.225 and r["t_creep_end"] == r["t_stop"], r
+        run = SimpleNamespace(extra={"_analysis": {"ts": ts, "info": r}}, meta=meta, nu_0=0.62)
+        c = run_summary.creep_averages(run)
+        whole = np.mean(run_summary.R_series(ts, meta)[ts["t"].to_numpy() >= r["t_transient"]])
+        assert whole < c["R_mean"] - 0.01, (whole, c)      # what a window to the end of the record gives
+        out.append((r["t_stop"], c["R_mean"], c["t_c"]))
+    assert out[0] == pytest.approx(out[1], rel=1e-12), out
+    assert out[0][1] > 1.05 and np.isfinite(out[0][2]), out
+
+
+def test_literal_trigger_is_the_first_return_of_psi_to_zero():
+    """The paper's trigger read literally (t_trig_first) beside the robust one (t_trig): the
+    first slip dilates (tan psi 0.08) and its dilatancy returns to zero at 0.1 s (a short
+    contraction, tan psi -0.02, to 0.13 s), the bed creeps on dilating (0.08) and fails at
+    0.4 s (constant volume, accelerating). t_trig_first = 0.1 s (the first downward crossing
+    of the filtered tan psi after the onset), t_trig = 0.4 s (0.1 s is followed by more
+    dilation); each with its own strain and packing fraction. A bed whose psi never returns
+    to zero has no literal trigger."""
+    t = np.arange(0, 0.8, DT)
+    psi = np.where(t < 0.1, 0.08, np.where(t < 0.13, -0.02, np.where(t < 0.4, 0.08, -0.01)))
+    gd = np.where(t < 0.4, 1.0, 1.0 + 10 * (t - 0.4))
+    for seed in range(5):
+        ts = record(t, gd, psi, seed=seed, psi_noise=0.01)
+        r = failure.analyse_failure(ts, rules=RULES)
+        assert r["regime"] == "dense" and r["fails"] == 1.0, r
+        assert abs(r["t_trig_first"] - 0.1) < 0.006 and abs(r["t_trig"] - 0.4) < 0.006, r
+        assert r["eps_zx_trig_first"] == pytest.approx(np.interp(r["t_trig_first"], t, ts["eps_zx"]))
+        assert r["nu_trig_first"] == pytest.approx(np.interp(r["t_trig_first"], t, ts["nu"]))
+        assert r["eps_zx_trig_first"] < 0.5 * r["eps_zx_trig"], r
+    r = failure.analyse_failure(record(t, np.ones(len(t)), np.full(len(t), 0.08)), rules=RULES)
+    assert np.isnan(r["t_trig_first"]) and np.isnan(r["eps_zx_trig_first"]), r
