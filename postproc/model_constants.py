@@ -18,6 +18,12 @@ eps_zx_trig (strain at the trigger).
                given (the material's stop angle, dry tilting tests: mean when several) -> only
                s fitted; else s and theta_r fitted
   theta_r_fit_deg  always the fit of s and theta_r (the check of Eq. 41 against the measured angle)
+  theta_r_R1_deg  the angle where <R> = 1 (Eqs. 41-42's meaning of theta_r: the slope the bed
+               holds without suction), from every dense run's <R>: Eq. 42 with the dilatancy
+               term dropped (b = 0), tan theta/<R> = tan theta_r + s' (tan theta - tan theta_r),
+               fitted to the runs' points (tan theta, tan theta/<R>) of every nu_0 together;
+               it meets tan theta/<R> = tan theta (<R> = 1) at theta_r. theta_r_fit_deg is
+               the same angle at nu_0 = nu* (after Eq. 28's a b (nu_0 - nu*) is taken out)
   eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dense runs that
                fail with a trigger (arrested and undecided runs are left out)
   a_eq35       Eq. 35, t_trig/t_c = a (nu_0 - nu*) eps_zx^trig, with nu* of Eq. 13 fixed:
@@ -146,6 +152,18 @@ def _fit(tab, rep, theta_main, theta_r_method):
             const("mu_star_r", n=len(ths), method="Eq. 41 fit", note=note)
         if not rep:
             const("theta_r_deg", n=len(ths), method="Eq. 41 fit", note=note + "; or enable repose")
+
+    # theta_r as the angle where <R> = 1 (Eq. 42 with b = 0, every dense run's <R>)
+    if rs["theta_deg"].nunique() >= 2:
+        th_, R_ = rs["theta_deg"].astype(float).to_numpy(), rs["R_mean"].astype(float).to_numpy()
+        f1 = fits.fit_mu_star_theta(th_, np.tan(np.deg2rad(th_)) / R_, None)
+        ok1 = f1.dof > 0
+        const("theta_r_R1_deg", f1["theta_r_deg"], f1.err("theta_r_deg") if ok1 else None, len(rs),
+              "angle where <R> = 1: Eq. 42 with b = 0 fitted to every dense run's <R>",
+              "" if ok1 else "exact (no dof): no error")
+    else:
+        const("theta_r_R1_deg", n=len(rs), method="angle where <R> = 1 (Eq. 42 with b = 0)",
+              note=f"needs dense runs with <R> at >= 2 angles (has {rs['theta_deg'].nunique()})")
 
     # mean failure strain
     e = fail["eps_zx_trig"].astype(float)

@@ -3,14 +3,16 @@ one run, computed once and shared by the figures, the workflow's analyse_run rul
 cases/yade/monitor.py.
 
 * :func:`analyse` -> (ts, info): ``ts`` = observables.time_series (eps_dot_zx = v_x(H_s)/H_s,
-  Eq. 1, with I_mid, the inertial number at mid-height, Eq. 6), ``info`` =
+  Eq. 1, with I_mid and I_top, the inertial number of Eq. 6 at mid-height and at the top
+  layer: :func:`I_top_series`), ``info`` =
   failure.analyse_failure (regime, fails, t_trig, t_fail, tan_psi_plus, windows ...).
 * :func:`creep_averages`: over the creep window [t_transient, t_creep_end] (failure module):
   <R> (Eq. 26 with sigma_zz(0) of Eq. 16 at the measured nu(t)), t_c by Eq. 30 with <R>
   (NaN when <R> <= 1 or without fluid: never a fitted stand-in), t_c_fit (Eq. 32 fitted to
   nu(t): a diagnostic, not used by the figures), the creep means of p_f(0), nu and
-  eps_dot_zz, Eq. 23's p_f(0) from those means (eq23_ratio = measured / Eq. 23), and I_max
-  (largest I_mid over the creep window).
+  eps_dot_zz, Eq. 23's p_f(0) from those means (eq23_ratio = measured / Eq. 23), I_max
+  (largest I_mid over the creep window) and I_top_max (largest I_top over it: the paper
+  quotes I in the topmost layer).
 * :func:`contacts`: the contact series of a run (observables.contact_series from the raw
   contacts, or the reduced record's table) with eps_zx at the contact sample times.
 * :func:`contact_averages`: the contact network over the windows of the failure module:
@@ -32,7 +34,7 @@ import numpy as np
 from . import failure, fits, model
 from . import observables as ob
 
-__all__ = ["analyse", "creep_averages", "contacts", "contact_averages", "flow_state", "summary", "creep_mask",
+__all__ = ["analyse", "I_top_series", "creep_averages", "contacts", "contact_averages", "flow_state", "summary", "creep_mask",
            "R_series", "FLOW_WINDOW_S", "FLOW_AFTER_S"]
 
 FLOW_WINDOW_S = 0.05   # s: the window of nu_flow, at the end of the record
@@ -51,8 +53,23 @@ def analyse(run, rules: failure.Rules = failure.RULES):
                                              float(m["theta_deg"]), float(m["rho_s"]), float(m["rho_f"]),
                                              float(m["g"]))
             ts["I_mid"] = ob.inertial_number(np.abs(ts["eps_dot_zx"]), sig, mass, float(m["d_mean"]))
+            ts["I_top"] = I_top_series(ts, m)
         cache["ts"], cache["info"] = ts, failure.analyse_failure(ts, m, rules)
     return cache["ts"], cache["info"]
+
+
+def I_top_series(ts, meta) -> np.ndarray:
+    """I at the top layer (Eq. 6): the same shear rate eps_dot_zx = v_x(H_s)/H_s (Eq. 1) and
+    grain mass as I_mid, with sigma_zz (Eq. 16) at the mean height z_top of the top slice
+    [H_s - 4 d, H_s], the slice whose velocity gives eps_dot_zx, instead of at H_s/2:
+    I_top = I_mid sqrt((H_s/2) / (H_s - z_top)) (sigma_zz is proportional to H_s - z).
+    NaN without I_mid or z_top in ``ts``."""
+    if "I_mid" not in ts or "z_top" not in ts:
+        return np.full(len(ts), np.nan)
+    H = float(meta["H_s"])
+    depth = H - np.asarray(ts["z_top"], float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.asarray(ts["I_mid"], float) * np.sqrt(0.5 * H / np.where(depth > 0, depth, np.nan))
 
 
 def R_series(ts, meta) -> np.ndarray:
@@ -78,7 +95,7 @@ def creep_averages(run) -> dict:
     nan = np.nan
     out = {"R_mean": nan, "t_c": nan, "t_c_fit": nan, "p_f0_creep": nan, "nu_creep": nan,
            "eps_dot_zz_creep": nan, "p_f0_eq23": nan, "eq23_ratio": nan, "I_max": nan,
-           "n_creep": 0}
+           "I_top_max": nan, "n_creep": 0}
     w = creep_mask(ts, info)
     if info["regime"] == "dense" and w.sum() >= 2:
         out["n_creep"] = int(w.sum())
@@ -87,6 +104,9 @@ def creep_averages(run) -> dict:
         out |= {"nu_creep": nu_c, "eps_dot_zz_creep": ezz}
         if "I_mid" in ts:
             out["I_max"] = float(ts["I_mid"][w].max())
+            I_top = ts["I_top"].to_numpy(float) if "I_top" in ts else I_top_series(ts, m)
+            if np.any(np.isfinite(I_top[np.asarray(w)])):
+                out["I_top_max"] = float(np.nanmax(I_top[np.asarray(w)]))
         if "p_f0" in ts:
             R = float(np.mean(R_series(ts, m)[np.asarray(w)]))
             pf = float(ts["p_f0"][w].mean())
