@@ -157,3 +157,43 @@ def test_verdict():
     assert findings.verdict(1.0, np.nan, 1.3) == "no uncertainty"
     assert findings.verdict(np.nan, 0.1, 1.3) == "no value of ours"
     assert findings.verdict(1.0, 0.1, None) == "no paper value"
+
+
+def test_theta_r_where_R_is_one_from_every_dense_run():
+    """theta_r_R1_deg: the angle where <R> = 1 (Eq. 42 with b = 0). <R> built from Eq. 42 with
+    s = 0.3, theta_r = 20 deg at 24, 26, 28 deg and three nu_0 gives 20 deg exactly, whatever
+    the dry stop angle passed (17 deg: theta_r_deg is that one); the likely mistakes (the dry
+    angle, or <R> = 1 read off a line of <R> in theta through the origin) do not."""
+    s, thr = 0.3, 20.0
+    rows = []
+    for th in (24.0, 26.0, 28.0):
+        R = model.R_theta(th, np.tan(np.deg2rad(thr)), s, thr, 0.0, 0.0, 0.6, 0.58)
+        rows += [{"nu_0": n, "theta_deg": th, "regime": "dense", "fails": 0.0, "tan_psi_plus": 2.0 * (n - 0.58),
+                  "R_mean": float(R), "eps_zx_trig": np.nan, "t_trig": np.nan, "t_c": np.nan} for n in (0.60, 0.61, 0.62)]
+    C = fit_constants(pd.DataFrame(rows), theta_r_deg=[17.0])
+    assert C["theta_r_R1_deg"]["value"] == pytest.approx(thr, abs=1e-6) and C["theta_r_R1_deg"]["n"] == 9
+    assert C["theta_r_deg"]["value"] == pytest.approx(17.0)
+    one = fit_constants(pd.DataFrame(rows[:3]))      # one angle: no such angle, with the reason
+    assert one["theta_r_R1_deg"]["value"] is None and "2 angles" in one["theta_r_R1_deg"]["note"]
+
+
+def test_I_top_is_Eq6_at_the_top_slice():
+    """I_top: eps_dot_zx and m as I_mid, sigma_zz (Eq. 16) at the top slice's mean height
+    z_top instead of H_s/2 (sqrt(12.5 / 2) = 2.5 times I_mid for z_top = H_s - 2 d); its creep
+    maximum I_top_max is taken over the creep window only (not the flow after t_trig)."""
+    from postproc import observables as ob, synthetic
+    meta = synthetic.base_meta(nu_0=0.62)
+    d, H = meta["d_mean"], meta["H_s"]
+    t = np.round(np.arange(0.0, 0.5001, 0.001), 10)
+    gd = np.where(t <= 0.30, 1e-2, 1.0)
+    nu = np.full(len(t), 0.62)
+    m = 2600.0 * np.pi / 6 * d ** 3
+    sig = lambda z: model.sigma_zz_hydrostatic(z, nu, H, 26.0, 2600.0, 1000.0, 9.81)
+    ts = pd.DataFrame({"t": t, "nu": nu, "eps_dot_zx": gd, "eps_dot_zz": -0.1 * gd, "z_top": H - 2 * d,
+                       "I_mid": ob.inertial_number(gd, sig(0.5 * H), m, d)})
+    top = run_summary.I_top_series(ts, meta)
+    np.testing.assert_allclose(top, ob.inertial_number(gd, sig(H - 2 * d), m, d), rtol=1e-12)
+    np.testing.assert_allclose(top / ts["I_mid"], 2.5, rtol=1e-12)
+    run = SimpleNamespace(extra={"_analysis": {"ts": ts, "info": info()}}, meta=meta, nu_0=0.62)
+    c = run_summary.creep_averages(run)
+    assert c["I_top_max"] == pytest.approx(2.5 * c["I_max"]) and c["I_max"] == pytest.approx(ts["I_mid"][t <= 0.3].max())
