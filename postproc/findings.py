@@ -2,9 +2,9 @@
 
 Our side is computed from the per-run summaries (postproc.run_summary.summary, the
 workflow's analysis JSON files) and the fitted constants (postproc.model_constants). The
-paper's side comes from :data:`postproc.paper.FINDINGS`: a value where the project's sources
-state it, else None (the row then says so; fill the value in from the paper to get the
-comparison). Nothing here is typed from our own results.
+paper's side comes from :data:`postproc.paper.FINDINGS`: the paper's value (or its text, where
+it states no number) with where in the paper it is stated. Nothing here is typed from our
+own results.
 
 Each row: key, finding, ours (text), ours_value, ours_err, n, paper (text), paper_value,
 verdict, comment. ``verdict`` compares a numeric paper value with ours: "agrees" when
@@ -15,9 +15,15 @@ without degrees of freedom), "no paper value" / "no value of ours" when a side i
 Which runs count (the paper's definitions, docs/physics.md sections 6-7):
 
 * trigger quantities (eps_zx^trig, nu_trig, theta_c at the trigger): dense runs that fail
-  with a trigger, every angle; spread = standard deviation over those runs;
-* creep quantities (<R>, Z, a_c, theta_c, I_max): dense runs, over their creep window
-  (after the tilt transient, up to the trigger);
+  with a trigger, every angle; spread = standard deviation over those runs; the strain at
+  the literal trigger (failure.py: the first return of psi to zero): every dense run that
+  has one, whether it fails or not;
+* outcome of the dense beds: how many of the dense runs with nu_0 >= 0.60 fail, stop, or are
+  undecided;
+* creep quantities (<R>, Z, a_c, theta_c, I_max, Eq. 23's ratio): dense runs, over their
+  creep window (after the tilt transient, up to the trigger, or to where the bed stops);
+  I_max is the largest I at the top layer (where the paper quotes it), with the largest at
+  mid-height beside it;
 * nu in the flow after failure: runs that fail, go on FLOW_AFTER_S beyond their trigger
   (run_summary.flow_state) and flow at a steady packing fraction (|nu_flow_drift| <=
   STEADY_DRIFT between the two halves of the window: a bed still contracting or dilating is
@@ -27,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import model
 from . import paper as paper_mod
 from .model_constants import by_angle
 
@@ -103,13 +110,12 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
     def add(key, ours, v=np.nan, e=np.nan, n=0, comment=""):
         p = paper.get(key, {})
         pv = p.get("value")
-        ptxt = p.get("text") or (_fmt(pv, 4) if pv is not None else
-                                 "not in the project's sources")
+        ptxt = p.get("text") or (_fmt(pv, 4) if pv is not None else "–")
         if p.get("source"):
             ptxt += f" ({p['source']})"
         ver = verdict(v, e, pv)
-        if pv is None and p.get("text"):
-            ver = "see the comment"        # the paper's value is a text (an approximate time)
+        if pv is None and p.get("text"):   # the paper's value is a text (an approximate time, a range)
+            ver = "see the comment" if (comment or p.get("comment")) else "compare with the text"
         elif ver == "no value of ours" and ours not in ("–", "") and not ours.startswith("– ("):
             ver = "no paper value" if pv is None else "see the text"     # ours is a text (one number per angle)
         rows.append({"key": key, "finding": p.get("finding", key), "ours": ours, "ours_value": _f(v),
@@ -117,7 +123,7 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
                      "verdict": ver, "comment": " ".join(x for x in (comment, p.get("comment", ""))
                                                                         if x)})
 
-    for key in ("nu_transition", "a", "nu_star", "s", "theta_r_deg", "a_eq35"):
+    for key in ("nu_transition", "a", "nu_star", "ab", "s", "theta_r_deg", "theta_r_R1_deg", "a_eq35"):
         v, e, n, note = _const(consts, key)
         add(key, _pm(v, e, n, 4) if np.isfinite(v) else f"– ({note})" if note else "–", v, e, n)
     per = by_angle(consts, "a")
@@ -132,8 +138,24 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
         rows[-1]["comment"] = (f"Eq. 35 holds with Eq. 13's a when a_eq35 = a = {_fmt(a)}: ratio {_fmt(a35 / a)}. "
                                + rows[-1]["comment"]).strip()
 
+    th_r = {k: _const(consts, k) for k in ("theta_r_deg", "theta_r_fit_deg", "theta_r_R1_deg")}
+    row = next(r for r in rows if r["key"] == "theta_r_deg")
+    row["comment"] = (f"Ours beside each other: the dry stop angle {_pm(*th_r['theta_r_deg'][:3], 3)}; "
+                      f"where <R> = 1 (Eq. 42, b = 0) {_pm(*th_r['theta_r_R1_deg'][:3], 3)}; Eq. 41's fit "
+                      f"(theta_r at nu_0 = nu*) {_pm(*th_r['theta_r_fit_deg'][:3], 3)}. " + row["comment"]).strip()
+
+    dense60 = [r for r in runs if _is_dense(r) and _f(r.get("nu_0")) >= 0.60 - 5e-3]
+    nf = sum(_f(r.get("fails")) == 1.0 for r in dense60)
+    ns_ = sum(_f(r.get("fails")) == 0.0 for r in dense60)
+    add("outcome_dense", (f"{nf} fail, {ns_} stop, {len(dense60) - nf - ns_} undecided of {len(dense60)} dense runs"
+                          if dense60 else "–"), n=len(dense60))
+    if dense60:   # the paper: every dense bed fails
+        rows[-1]["verdict"] = "agrees" if nf == len(dense60) else f"differs ({len(dense60) - nf} of {len(dense60)} do not fail)"
+
     for key, col, where, what in (("eps_zx_trig", "eps_zx_trig", _fails_with_trigger, "spread over runs"),
+                                  ("eps_zx_trig_first", "eps_zx_trig_first", _is_dense, "spread over runs"),
                                   ("nu_trig", "nu_trig", _fails_with_trigger, "spread over runs"),
+                                  ("eq23_ratio", "eq23_ratio", _is_dense, "spread over runs"),
                                   ("Z_creep", "Z_creep", _is_dense, "spread over runs"),
                                   ("a_c0", "a_c0", _is_dense, "spread over runs"),
                                   ("a_c_creep", "a_c_creep", _is_dense, "spread over runs"),
@@ -150,16 +172,22 @@ def table(runs: list[dict], consts: dict, paper: dict | None = None) -> list[dic
         v, e, n = _spread(runs, "R_mean", lambda r, t=t: _is_dense(r) and _f(r.get("theta_deg")) == t)
         if np.isfinite(v):
             parts.append(f"{t:g} deg: {_pm(v, e, n)}")
-    add("R_theta", "; ".join(parts) if parts else "–", n=len(parts))
+    s_p, thr_p = (paper.get(k, {}).get("value") for k in ("s", "theta_r_R1_deg"))
+    pred = ""
+    if s_p is not None and thr_p is not None and th:    # the paper's Eq. 42 (b ~ 0) at our angles
+        Rp = [float(model.R_theta(t, np.tan(np.deg2rad(thr_p)), s_p, thr_p, 0.0, 0.0, 0.6, 0.6)) for t in th]
+        pred = ("With the paper's s = " + _fmt(s_p) + " and theta_r = " + _fmt(thr_p) + " deg (b ~ 0), Eq. 42 gives "
+                + ", ".join(f"{_fmt(R, 3)} at {t:g} deg" for R, t in zip(Rp, th)) + ".")
+    add("R_theta", "; ".join(parts) if parts else "–", n=len(parts), comment=pred)
 
-    # I_max: the largest over the dense runs' creep windows
-    im = [(_f(r.get("I_max")), r) for r in runs if _is_dense(r) and np.isfinite(_f(r.get("I_max")))]
-    if im:
-        v, r = max(im, key=lambda x: x[0])
-        add("I_max", f"{_fmt(v)} (nu_0 = {_fmt(r['nu_0'], 3)}, theta = {_fmt(r['theta_deg'])} deg; "
-                     f"largest of {len(im)} runs)", v, np.nan, len(im))
-    else:
-        add("I_max", "–")
+    # I_max: the largest at the top layer over the dense runs' creep windows, mid-height beside it
+    def largest(col):
+        im = [(_f(r.get(col)), r) for r in runs if _is_dense(r) and np.isfinite(_f(r.get(col)))]
+        return (max(im, key=lambda x: x[0]), len(im)) if im else (None, 0)
+    (top, n_top), (mid, n_mid) = largest("I_top_max"), largest("I_max")
+    txt = [f"{lab} {_fmt(x[0])} (nu_0 = {_fmt(x[1]['nu_0'], 3)}, theta = {_fmt(x[1]['theta_deg'])} deg; "
+           f"largest of {n} runs)" for lab, x, n in (("top layer", top, n_top), ("mid-height", mid, n_mid)) if x]
+    add("I_max", "; ".join(txt) if txt else "–", top[0] if top else np.nan, np.nan, n_top)
 
     # the absolute time scale: the paper's reported failure time against its own Eq. 30/35
     P = paper_mod.PAPER

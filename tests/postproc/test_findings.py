@@ -197,3 +197,29 @@ def test_I_top_is_Eq6_at_the_top_slice():
     run = SimpleNamespace(extra={"_analysis": {"ts": ts, "info": info()}}, meta=meta, nu_0=0.62)
     c = run_summary.creep_averages(run)
     assert c["I_top_max"] == pytest.approx(2.5 * c["I_max"]) and c["I_max"] == pytest.approx(ts["I_mid"][t <= 0.3].max())
+
+
+def test_every_paper_finding_has_a_value_or_text_and_its_location():
+    """postproc.paper.FINDINGS: every row carries the paper's value or text and where in the
+    paper it is stated (a section, figure or equation); the report's table built with it
+    has a paper column for every row, the top-layer I as ours (mid-height beside it), and
+    the dense beds' outcome counted against the paper's 'every dense bed fails'."""
+    import re
+    from postproc.paper import FINDINGS
+    for k, p in FINDINGS.items():
+        assert p.get("value") is not None or p.get("text"), k
+        assert re.search(r"(Sec\.|Fig\.|Eq\.|Eqs\.|Secs\.|Figs\.)", p.get("source", "")), k
+    runs = [run(0.60, eps_zx_trig=1.0, eps_zx_trig_first=0.2, I_max=0.001, I_top_max=0.0025),
+            run(0.61, fails=0.0, t_trig=np.nan, eps_zx_trig_first=0.1, I_max=0.002, I_top_max=0.005),
+            run(0.59, eps_zx_trig=1.0, I_max=0.01, I_top_max=0.03)]
+    rows = {r["key"]: r for r in findings.table(runs[:2], {})}
+    assert set(FINDINGS) <= set(rows), set(FINDINGS) - set(rows)
+    assert all("not in the project's sources" not in r["paper"] and r["paper"] != "–" for r in rows.values())
+    assert rows["I_max"]["ours_value"] == pytest.approx(0.005)
+    assert "top layer 0.005" in rows["I_max"]["ours"] and "mid-height 0.002" in rows["I_max"]["ours"]
+    assert rows["outcome_dense"]["ours"].startswith("1 fail, 1 stop, 0 undecided of 2")
+    assert rows["outcome_dense"]["verdict"].startswith("differs")
+    assert rows["eps_zx_trig_first"]["ours_value"] == pytest.approx(0.15) and rows["eps_zx_trig_first"]["n"] == 2
+    assert rows["eps_zx_trig"]["ours_value"] == pytest.approx(1.0) and rows["eps_zx_trig"]["n"] == 1
+    # 0.59 is not a dense bed of the paper's (nu_0 >= 0.60): not counted in the outcome
+    assert next(r for r in findings.table(runs, {}) if r["key"] == "outcome_dense")["n"] == 2

@@ -24,6 +24,8 @@ CONSTANTS = [  # key, symbol, meaning
     ("mu_star_r", "mu*(theta_r)", "mu* at the angle of repose (Eq. 41)"),
     ("theta_r_deg", "theta_r (deg)", "angle of repose: the material's stop angle (dry tilting tests), else Eq. 41 fit"),
     ("theta_r_fit_deg", "theta_r fit (deg)", "angle of repose fitted from the runs (Eq. 41, mu*(theta_r) = tan theta_r)"),
+    ("theta_r_R1_deg", "theta_r, <R> = 1 (deg)", "the angle where <R> = 1 (Eqs. 41-42's theta_r): Eq. 42 with b = 0 "
+                                                  "fitted to every dense run's <R>, beside the dry angles"),
     ("eps_zx_trig_mean", "<eps_zx^trig>", "mean strain at the trigger of the dense beds that fail"),
     ("a_eq35", "a (Eq. 35)", "prefactor of Eq. 35 fitted with nu* of Eq. 13 (Fig. 17's dotted line)"),
     ("nu_transition", "nu_c", "loose/dense transition packing fraction (creep regimes at theta_main)"),
@@ -98,24 +100,31 @@ L += ["", "Errors are standard errors of the fits (postproc.fits); n = number of
 
 L += ["## Runs", "",
       "| backend | nu_0 | theta (deg) | status | t_end (s) | regime | outcome | tan psi+ | t_trig (s) "
-      "| eps_zx^trig | nu_trig | t_fail (s) | eps_zx^fail | nu_fail | <R> | t_c (s) | max abs p_f(0) (Pa) "
-      "| I_max | v_x^cm end (m/s) | nu end | kappa | max Mach | wall (s) |",
-      "| --- " * 23 + "|"]
+      "| eps_zx^trig | nu_trig | t_trig literal (s) | eps_zx^trig literal | t_fail (s) | eps_zx^fail | nu_fail "
+      "| t_stop (s) | <R> | t_c (s) | max abs p_f(0) (Pa) | I_max mid | I_max top | v_x^cm end (m/s) | nu end "
+      "| kappa | max Mach | wall (s) |",
+      "| --- " * 27 + "|"]
 for r in sorted(runs, key=lambda r: (r["backend"], r["theta_deg"], r["nu_0"])):
     L.append(f"| {r['backend']} | {fmt(r['nu_0'])} | {fmt(r['theta_deg'])} | {r.get('run_status', '?')} "
              f"| {fmt(r['t_end'])} | {r['regime']} | {fails(r)} | {fmt(r['tan_psi_plus'], 3)} "
              f"| {fmt(r['t_trig'], 3)} | {fmt(r['eps_zx_trig'], 3)} | {fmt(r['nu_trig'])} "
-             f"| {fmt(r['t_fail'], 3)} | {fmt(r['eps_zx_fail'], 3)} | {fmt(r['nu_fail'])} "
+             f"| {fmt(r.get('t_trig_first'), 3)} | {fmt(r.get('eps_zx_trig_first'), 3)} "
+             f"| {fmt(r['t_fail'], 3)} | {fmt(r['eps_zx_fail'], 3)} | {fmt(r['nu_fail'])} | {fmt(r.get('t_stop'), 3)} "
              f"| {fmt(r['R_mean'], 3)} | {fmt(r['t_c'], 3)} | {fmt(r.get('p_f0_absmax'), 3)} | {fmt(r['I_max'], 2)} "
+             f"| {fmt(r.get('I_top_max'), 2)} "
              f"| {fmt(r['vx_cm_end'], 3)} | {fmt(r['nu_end'])} | {fmt(r.get('run_kappa'), 3)} "
              f"| {fmt(r.get('max_mach'), 3)} | {fmt(r.get('run_wall_time_s'), 3)} |")
 L += ["", "regime: the creep regime of the early window after the tilt transient (dense: dilates under "
       "suction; loose: contracts, p_f(0) > 0; neutral; rest); outcome: whether the bed flows on to the end "
-      "of the record (fails), stops (arrests) or the record is too short to say; t_trig: the paper's "
-      "trigger, the first return of the filtered dilatancy to zero with the bed then failing; t_fail: the "
-      "release of the suction (p_f(0) changes sign) once the bed has stopped dilating (postproc/failure.py "
-      "documents each rule and window); I_max: the largest inertial number at mid-height over the creep "
-      "window (Eq. 6); max Mach: the fluid solver's maximum over the run (run.json); – = not available.", ""]
+      "of the record (fails), stops (arrests) or the record is too short to say; t_trig: the trigger the fits "
+      "use (robust), the first return of the filtered dilatancy to zero with no further dilation and the bed "
+      "then failing; t_trig literal: the paper's words to the letter, the first return of the filtered "
+      "dilatancy to zero after the tilt transient (and the creep onset), whatever follows; t_fail: the "
+      "release of the suction (p_f(0) changes sign) once the bed has stopped dilating; t_stop: where a bed "
+      "that arrests stops (its creep window, <R> and t_c end there: postproc/failure.py documents each rule "
+      "and window); I_max mid / top: the largest inertial number over the creep window (Eq. 6) at mid-height "
+      "and at the top layer (the top slice's height, where the paper quotes it); max Mach: the fluid solver's "
+      "maximum over the run (run.json); – = not available.", ""]
 
 reps = [json.load(open(p)) for p in getattr(smk.input, "repose", [])]
 if reps:
@@ -131,7 +140,11 @@ if reps:
         L.append(f"| {fmt(r['nu_0'])} | {fmt(st, 3)} ± {fmt(ste, 2)} | "
                  + (f"{fmt(sp, 3)} ± {fmt(r.get('theta_stop_err_deg'), 2)}" if wfutil.is_finite(sp)
                     else f"– ({r.get('stop_note', 'not measured')})") + " |")
-    L += [""]
+    c_ref = consts.get(wfutil.ref_backend(cfg), {})
+    L += ["", "Beside them, from the immersed runs (`" + wfutil.ref_backend(cfg) + "`): the angle where <R> = 1 "
+          "(Eqs. 41-42's theta_r: the slope held without suction) "
+          + pm(c_ref.get("theta_r_R1_deg", {})) + " deg; Eq. 41's fit of mu*(theta) (theta_r at nu_0 = nu*) "
+          + pm(c_ref.get("theta_r_fit_deg", {})) + " deg.", ""]
 
 # the paper's own time scales (postproc.paper) next to each run's
 ref = consts.get(wfutil.ref_backend(cfg), {})
