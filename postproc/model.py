@@ -16,8 +16,8 @@ which (R constant = its creep average <R>) integrates to
 with the characteristic time (eps_dot_zz(0) = -1/t_c)
   t_c = c eta nu_0 H / (2 (R - 1) d^2 (1 - nu_0)^3 (rho_s - rho_f) g cos(theta))   (Eq. 30)
 and, to first order in t/t_c, nu/nu_0 = 1 - t/t_c (Eq. 32), eps_zz = -t/t_c (Eq. 34).
-The paper's text was not available to check these forms symbol by symbol; they
-follow from the equations above (docs/physics.md section 7; open points in postproc/README.md).
+These forms follow from the equations above (docs/physics.md section 7; open points in
+postproc/README.md).
 """
 from __future__ import annotations
 
