@@ -41,6 +41,29 @@ def failing(tab: pd.DataFrame) -> pd.DataFrame:
     return tab[(tab["regime"] == "dense") & (tab["fails"] == 1.0) & np.isfinite(tab["t_trig"].astype(float))]
 
 
+PAPER_NU0_MIN = 0.60    # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
+NU0_TOL = 5e-3          # a bed's nu_0 (measured) may fall short of its nominal value by this
+
+
+def paper_range(tab: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(rows with nu_0 >= PAPER_NU0_MIN, the others) of a run table: the points the paper's
+    Figs. 8 and 17 plot (and their fits use), and those the project's figures only mark."""
+    inside = tab["nu_0"].astype(float) >= PAPER_NU0_MIN - NU0_TOL
+    return tab[inside], tab[~inside]
+
+
+def eq35_prefactor(d: pd.DataFrame, nu_star: float) -> dict:
+    """Eq. 35 over the runs d (dense, failing, with t_c): a fitted with nu* fixed
+    (fits.fit_trigger_prefactor; NaN error without a degree of freedom) and their mean
+    failure strain: {'a': (value, err), 'eps': mean eps_zx^trig, 'n': runs}. NaN without runs."""
+    from .. import fits
+    d = d[np.isfinite(d["t_c"].astype(float)) & (d["t_c"] > 0) & np.isfinite(d["eps_zx_trig"].astype(float))]
+    if d.empty or not np.isfinite(nu_star):
+        return {"a": (np.nan, np.nan), "eps": np.nan, "n": 0}
+    f = fits.fit_trigger_prefactor(d["nu_0"], d["t_trig"] / d["t_c"], d["eps_zx_trig"], nu_star=nu_star)
+    return {"a": (f["a"], f.err("a") if f.dof > 0 else np.nan), "eps": float(d["eps_zx_trig"].mean()), "n": len(d)}
+
+
 def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None, theta_main: float | None = None) -> dict:
     """Fitted constants as (value, standard error) pairs, from
     postproc.model_constants.fit_constants (the workflow's model_fit rule runs the same fits).

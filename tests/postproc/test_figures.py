@@ -392,3 +392,34 @@ def test_figS3_validation_sheet(tmp_path):
     np.testing.assert_allclose(D["ref"], D["y"] / (1 + D["rel_error"]), rtol=1e-12)
     tab = _check_files(figS3.make(df, str(tmp_path / "figS3")))
     assert set(tab["case"]) == {"poiseuille_profile", "poiseuille_error", "tgv_error", "sphere_drag"}
+
+
+def test_figs_08_17_plot_the_paper_range_and_mark_0_59(tmp_path, monkeypatch):
+    """Figs. 8 and 17 over nu_0 >= 0.60 as the paper plots them: a failing 0.59 bed is marked
+    (series ':below_range') and left out of the fits (Eq. 35's prefactor, Eq. 36's K, the
+    mean failure strain), which a 0.59 point far off Eq. 35 (10x) would otherwise move."""
+    from postproc.figures import fig08, fig17
+    from postproc import model
+    a, ns, e, tc = 3.0, 0.585, 0.3, 10.0
+    nu0 = np.array([0.59, 0.60, 0.61, 0.62, 0.63])
+    tt = tc * model.t_trig_over_tc(nu0, a, ns, e) * np.where(nu0 < 0.595, 10.0, 1.0)
+    tab = pd.DataFrame({"nu_0": nu0, "theta_deg": 26.0, "regime": "dense", "fails": 1.0,
+                        "tan_psi_plus": 2.0 * (nu0 - ns), "t_trig": tt, "nu_trig": nu0 - 0.01,
+                        "eps_zx_trig": np.where(nu0 < 0.595, 3.0, e), "t_fail": np.nan, "nu_fail": np.nan,
+                        "eps_zx_fail": np.nan, "R_mean": 1.1, "t_c": tc, "nu_start": nu0})
+    for mod in (fig08, fig17):
+        monkeypatch.setattr(mod, "run_table", lambda runs: tab)
+    t17 = _check_files(fig17.make([], str(tmp_path / "fig17")))
+    assert list(t17[t17.series == "theta=26"]["x"]) == [0.60, 0.61, 0.62, 0.63]
+    assert list(t17[t17.series == "theta=26:below_range"]["x"]) == [0.59]
+    fit = t17[t17.series == "Eq35_fit"]
+    assert fit["a"].iloc[0] == pytest.approx(a, rel=1e-9) and fit["eps_zx_trig_mean"].iloc[0] == pytest.approx(e)
+    assert fit["x"].min() == pytest.approx(0.585)          # the line reaches the marked point
+    t08 = _check_files(fig08.make([], str(tmp_path / "fig08")))
+    assert list(t08[(t08.panel == "a") & (t08.series == "theta=26:below_range")]["x"]) == [0.59]
+    assert t08[t08.series == "theta=26:Eq37"]["eps_zx_trig_mean"].iloc[0] == pytest.approx(e)
+    assert t08[t08.series == "Eq37_fit"]["a"].iloc[0] == pytest.approx(a, rel=1e-9)
+    K = t08[t08.series == "theta=26:Eq36"]["K_s"].iloc[0]
+    ok = nu0 >= 0.595
+    from postproc import fits
+    assert K == pytest.approx(fits.fit_trigger_scaling(nu0[ok], tt[ok], t08[t08.series == "theta=26:Eq36"]["nu_star"].iloc[0])["K"])
