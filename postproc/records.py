@@ -8,7 +8,7 @@ OUT_DIR gets, atomically (temporary folder renamed at the end):
 | file | content |
 | --- | --- |
 | `run.json` | the run's run.json, unchanged (inputs, derived numbers, versions) |
-| `timeseries.csv` | run_summary.analyse's time series: t, eps_dot_zx, eps_dot_zz, eps_zx, eps_zz, tan_psi, vx_cm, vx_mid, nu, h_surface, p_f0, I_mid |
+| `timeseries.csv` | run_summary.analyse's time series: t, eps_dot_zx, eps_dot_zz, eps_zx, eps_zz, tan_psi, vx_cm, vx_mid, nu, h_surface, p_f0, I_mid, I_top (a record without I_top: run_summary.I_top_series from I_mid and z_top) |
 | `summary.json` | run_summary.summary (regime, outcome, t_trig, t_fail, tan psi+, <R>, t_c, Eq. 23 check, ...) and the failure rules' parameters |
 | `grain_profiles.parquet` | observables.profiles on 4 d slices every d: t, z, z_mean, nu, vx, vy, vz |
 | `fluid_profiles.parquet` | the raw fluid profiles (one row per lattice layer per sample), values in single precision |
