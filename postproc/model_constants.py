@@ -27,8 +27,10 @@ eps_zx_trig (strain at the trigger).
   eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dense runs that
                fail with a trigger (arrested and undecided runs are left out)
   a_eq35       Eq. 35, t_trig/t_c = a (nu_0 - nu*) eps_zx^trig, with nu* of Eq. 13 fixed:
-               the prefactor fitted to the dense runs that fail with a trigger and a t_c
-               (Eq. 30, <R> > 1) (fits.fit_trigger_prefactor); Eq. 35 holds when it equals a
+               the prefactor fitted to the dense runs with nu_0 >= FIG17_NU0_MIN (0.60: the
+               range of the paper's Fig. 17, whose dotted line it is) that fail with a
+               trigger and a t_c (Eq. 30, <R> > 1) (fits.fit_trigger_prefactor); Eq. 35 holds
+               when it equals a
   nu_transition  (with theta_main) loose/dense transition from the regimes at theta_main:
                midway between the densest loose (or neutral) and the loosest dense bed
                (err = half the gap); neutral beds between them give their mean
@@ -43,7 +45,10 @@ import pandas as pd
 
 from . import fits
 
-__all__ = ["fit_constants", "by_angle"]
+__all__ = ["fit_constants", "by_angle", "FIG17_NU0_MIN", "NU0_TOL"]
+
+FIG17_NU0_MIN = 0.60    # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
+NU0_TOL = 5e-3          # a bed's nu_0 (measured) may fall short of its nominal value by this
 
 
 def by_angle(C: dict, name: str) -> dict[str, dict]:
@@ -176,14 +181,16 @@ def _fit(tab, rep, theta_main, theta_r_method):
 
     # the prefactor of Eq. 35 with nu* fixed (Fig. 17's fitted line)
     tt = fail[np.isfinite(fail["eps_zx_trig"].astype(float)) & np.isfinite(fail["t_c"].astype(float))
-              & (fail["t_c"].astype(float) > 0)] if "t_c" in fail else fail.iloc[:0]
+              & (fail["t_c"].astype(float) > 0)
+              & (fail["nu_0"].astype(float) >= FIG17_NU0_MIN - NU0_TOL)] if "t_c" in fail else fail.iloc[:0]
     if nu_star is not None and len(tt):
         f = fits.fit_trigger_prefactor(tt["nu_0"], tt["t_trig"] / tt["t_c"], tt["eps_zx_trig"], nu_star=nu_star)
         const("a_eq35", f["a"], f.err("a") if f.dof > 0 else None, len(tt),
-              "Eq. 35 fit with nu* of Eq. 13, dense runs that fail with t_c", "" if f.dof > 0 else "1 point: no error")
+              f"Eq. 35 fit with nu* of Eq. 13, dense runs with nu_0 >= {FIG17_NU0_MIN:g} that fail with t_c",
+              "" if f.dof > 0 else "1 point: no error")
     else:
         const("a_eq35", n=len(tt), method="Eq. 35 fit with nu* of Eq. 13",
-              note="needs nu* and a dense run that fails with a trigger and t_c (<R> > 1)")
+              note=f"needs nu* and a dense run with nu_0 >= {FIG17_NU0_MIN:g} that fails with a trigger and t_c (<R> > 1)")
 
     # loose/dense transition packing fraction, from the regimes at theta_main
     if theta_main is not None:

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .. import run_summary
-from ..model_constants import by_angle, fit_constants
+from ..model_constants import FIG17_NU0_MIN, NU0_TOL, by_angle, fit_constants
 from ._common import as_run
 
 COLS = ["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "t_trig", "nu_trig", "eps_zx_trig",
@@ -41,8 +41,7 @@ def failing(tab: pd.DataFrame) -> pd.DataFrame:
     return tab[(tab["regime"] == "dense") & (tab["fails"] == 1.0) & np.isfinite(tab["t_trig"].astype(float))]
 
 
-PAPER_NU0_MIN = 0.60    # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
-NU0_TOL = 5e-3          # a bed's nu_0 (measured) may fall short of its nominal value by this
+PAPER_NU0_MIN = FIG17_NU0_MIN   # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
 
 
 def paper_range(tab: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
@@ -55,7 +54,8 @@ def paper_range(tab: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
 def eq35_prefactor(d: pd.DataFrame, nu_star: float) -> dict:
     """Eq. 35 over the runs d (dense, failing, with t_c): a fitted with nu* fixed
     (fits.fit_trigger_prefactor; NaN error without a degree of freedom) and their mean
-    failure strain: {'a': (value, err), 'eps': mean eps_zx^trig, 'n': runs}. NaN without runs."""
+    failure strain: {'a': (value, err), 'eps': mean eps_zx^trig, 'n': runs}. NaN without runs.
+    Over paper_range's runs it is model_constants' a_eq35."""
     from .. import fits
     d = d[np.isfinite(d["t_c"].astype(float)) & (d["t_c"] > 0) & np.isfinite(d["eps_zx_trig"].astype(float))]
     if d.empty or not np.isfinite(nu_star):

@@ -79,6 +79,10 @@ def test_eq35_prefactor_is_fitted_with_the_eq13_nu_star():
     assert C["a"]["value"] == pytest.approx(2.0, rel=1e-9)        # Eq. 13's a differs from Eq. 35's here
     assert C["a_eq35"]["value"] == pytest.approx(a, rel=1e-9)
     assert C["a_eq35"]["n"] == 4
+    # a failing 0.59 bed (below the paper's Fig. 17 range) far off Eq. 35 does not enter it
+    off = pd.DataFrame([tab.iloc[0].to_dict() | {"nu_0": 0.59, "tan_psi_plus": 2.0 * (0.59 - ns), "t_trig": 100.0}])
+    C3 = fit_constants(pd.concat([tab, off], ignore_index=True))
+    assert C3["a_eq35"]["value"] == pytest.approx(a, rel=1e-9) and C3["a_eq35"]["n"] == 4
     # no t_c (no fluid): no prefactor, with the reason
     C2 = fit_constants(tab.assign(t_c=np.nan))
     assert C2["a_eq35"]["value"] is None and "t_c" in C2["a_eq35"]["note"]

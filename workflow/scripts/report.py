@@ -27,7 +27,7 @@ CONSTANTS = [  # key, symbol, meaning
     ("theta_r_R1_deg", "theta_r, <R> = 1 (deg)", "the angle where <R> = 1 (Eqs. 41-42's theta_r): Eq. 42 with b = 0 "
                                                   "fitted to every dense run's <R>, beside the dry angles"),
     ("eps_zx_trig_mean", "<eps_zx^trig>", "mean strain at the trigger of the dense beds that fail"),
-    ("a_eq35", "a (Eq. 35)", "prefactor of Eq. 35 fitted with nu* of Eq. 13 (Fig. 17's dotted line)"),
+    ("a_eq35", "a (Eq. 35)", "prefactor of Eq. 35 fitted with nu* of Eq. 13 over nu_0 >= 0.60 (Fig. 17's dotted line)"),
     ("nu_transition", "nu_c", "loose/dense transition packing fraction (creep regimes at theta_main)"),
 ]
 
