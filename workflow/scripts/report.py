@@ -247,7 +247,8 @@ ref_runs = [r for r in runs if r["backend"] == wfutil.ref_backend(cfg)]
 L += ["## The paper's findings and ours", "",
       f"Backend `{wfutil.ref_backend(cfg)}`, {len(ref_runs)} runs. Ours: fitted constants with their standard "
       "errors, or the mean over the runs with the spread (standard deviation) between them; the paper's value "
-      "where the project's sources state it (postproc/paper.py FINDINGS: fill a value in to compare). verdict: "
+      "(or its text, where it states no number) with where in the paper it is stated (postproc/paper.py "
+      "FINDINGS). verdict: "
       "agrees within 2 uncertainties, or by how many it differs (postproc/findings.py).", ""]
 L += findings.markdown(findings.table(ref_runs, ref))
 L += [""]
