@@ -18,11 +18,19 @@ eps_zx_trig (strain at the trigger).
                given (the material's stop angle, dry tilting tests: mean when several) -> only
                s fitted; else s and theta_r fitted
   theta_r_fit_deg  always the fit of s and theta_r (the check of Eq. 41 against the measured angle)
+  theta_r_R1_deg  the angle where <R> = 1 (Eqs. 41-42's meaning of theta_r: the slope the bed
+               holds without suction), from every dense run's <R>: Eq. 42 with the dilatancy
+               term dropped (b = 0), tan theta/<R> = tan theta_r + s' (tan theta - tan theta_r),
+               fitted to the runs' points (tan theta, tan theta/<R>) of every nu_0 together;
+               it meets tan theta/<R> = tan theta (<R> = 1) at theta_r. theta_r_fit_deg is
+               the same angle at nu_0 = nu* (after Eq. 28's a b (nu_0 - nu*) is taken out)
   eps_zx_trig_mean  mean failure strain (mean +- standard error) over the dense runs that
                fail with a trigger (arrested and undecided runs are left out)
   a_eq35       Eq. 35, t_trig/t_c = a (nu_0 - nu*) eps_zx^trig, with nu* of Eq. 13 fixed:
-               the prefactor fitted to the dense runs that fail with a trigger and a t_c
-               (Eq. 30, <R> > 1) (fits.fit_trigger_prefactor); Eq. 35 holds when it equals a
+               the prefactor fitted to the dense runs with nu_0 >= FIG17_NU0_MIN (0.60: the
+               range of the paper's Fig. 17, whose dotted line it is) that fail with a
+               trigger and a t_c (Eq. 30, <R> > 1) (fits.fit_trigger_prefactor); Eq. 35 holds
+               when it equals a
   nu_transition  (with theta_main) loose/dense transition from the regimes at theta_main:
                midway between the densest loose (or neutral) and the loosest dense bed
                (err = half the gap); neutral beds between them give their mean
@@ -37,7 +45,10 @@ import pandas as pd
 
 from . import fits
 
-__all__ = ["fit_constants", "by_angle"]
+__all__ = ["fit_constants", "by_angle", "FIG17_NU0_MIN", "NU0_TOL"]
+
+FIG17_NU0_MIN = 0.60    # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
+NU0_TOL = 5e-3          # a bed's nu_0 (measured) may fall short of its nominal value by this
 
 
 def by_angle(C: dict, name: str) -> dict[str, dict]:
@@ -147,6 +158,18 @@ def _fit(tab, rep, theta_main, theta_r_method):
         if not rep:
             const("theta_r_deg", n=len(ths), method="Eq. 41 fit", note=note + "; or enable repose")
 
+    # theta_r as the angle where <R> = 1 (Eq. 42 with b = 0, every dense run's <R>)
+    if rs["theta_deg"].nunique() >= 2:
+        th_, R_ = rs["theta_deg"].astype(float).to_numpy(), rs["R_mean"].astype(float).to_numpy()
+        f1 = fits.fit_mu_star_theta(th_, np.tan(np.deg2rad(th_)) / R_, None)
+        ok1 = f1.dof > 0
+        const("theta_r_R1_deg", f1["theta_r_deg"], f1.err("theta_r_deg") if ok1 else None, len(rs),
+              "angle where <R> = 1: Eq. 42 with b = 0 fitted to every dense run's <R>",
+              "" if ok1 else "exact (no dof): no error")
+    else:
+        const("theta_r_R1_deg", n=len(rs), method="angle where <R> = 1 (Eq. 42 with b = 0)",
+              note=f"needs dense runs with <R> at >= 2 angles (has {rs['theta_deg'].nunique()})")
+
     # mean failure strain
     e = fail["eps_zx_trig"].astype(float)
     e = e[np.isfinite(e)]
@@ -158,14 +181,16 @@ def _fit(tab, rep, theta_main, theta_r_method):
 
     # the prefactor of Eq. 35 with nu* fixed (Fig. 17's fitted line)
     tt = fail[np.isfinite(fail["eps_zx_trig"].astype(float)) & np.isfinite(fail["t_c"].astype(float))
-              & (fail["t_c"].astype(float) > 0)] if "t_c" in fail else fail.iloc[:0]
+              & (fail["t_c"].astype(float) > 0)
+              & (fail["nu_0"].astype(float) >= FIG17_NU0_MIN - NU0_TOL)] if "t_c" in fail else fail.iloc[:0]
     if nu_star is not None and len(tt):
         f = fits.fit_trigger_prefactor(tt["nu_0"], tt["t_trig"] / tt["t_c"], tt["eps_zx_trig"], nu_star=nu_star)
         const("a_eq35", f["a"], f.err("a") if f.dof > 0 else None, len(tt),
-              "Eq. 35 fit with nu* of Eq. 13, dense runs that fail with t_c", "" if f.dof > 0 else "1 point: no error")
+              f"Eq. 35 fit with nu* of Eq. 13, dense runs with nu_0 >= {FIG17_NU0_MIN:g} that fail with t_c",
+              "" if f.dof > 0 else "1 point: no error")
     else:
         const("a_eq35", n=len(tt), method="Eq. 35 fit with nu* of Eq. 13",
-              note="needs nu* and a dense run that fails with a trigger and t_c (<R> > 1)")
+              note=f"needs nu* and a dense run with nu_0 >= {FIG17_NU0_MIN:g} that fails with a trigger and t_c (<R> > 1)")
 
     # loose/dense transition packing fraction, from the regimes at theta_main
     if theta_main is not None:

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 
 from .. import run_summary
-from ..model_constants import by_angle, fit_constants
+from ..model_constants import FIG17_NU0_MIN, NU0_TOL, by_angle, fit_constants
 from ._common import as_run
 
 COLS = ["nu_0", "theta_deg", "regime", "fails", "tan_psi_plus", "t_trig", "nu_trig", "eps_zx_trig",
@@ -39,6 +39,29 @@ def dense(tab: pd.DataFrame) -> pd.DataFrame:
 def failing(tab: pd.DataFrame) -> pd.DataFrame:
     """Dense runs that fail with a trigger (the runs trigger quantities come from)."""
     return tab[(tab["regime"] == "dense") & (tab["fails"] == 1.0) & np.isfinite(tab["t_trig"].astype(float))]
+
+
+PAPER_NU0_MIN = FIG17_NU0_MIN   # the paper's Figs. 8 and 17 plot the dense beds nu_0 = 0.60-0.63 only
+
+
+def paper_range(tab: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(rows with nu_0 >= PAPER_NU0_MIN, the others) of a run table: the points the paper's
+    Figs. 8 and 17 plot (and their fits use), and those the project's figures only mark."""
+    inside = tab["nu_0"].astype(float) >= PAPER_NU0_MIN - NU0_TOL
+    return tab[inside], tab[~inside]
+
+
+def eq35_prefactor(d: pd.DataFrame, nu_star: float) -> dict:
+    """Eq. 35 over the runs d (dense, failing, with t_c): a fitted with nu* fixed
+    (fits.fit_trigger_prefactor; NaN error without a degree of freedom) and their mean
+    failure strain: {'a': (value, err), 'eps': mean eps_zx^trig, 'n': runs}. NaN without runs.
+    Over paper_range's runs it is model_constants' a_eq35."""
+    from .. import fits
+    d = d[np.isfinite(d["t_c"].astype(float)) & (d["t_c"] > 0) & np.isfinite(d["eps_zx_trig"].astype(float))]
+    if d.empty or not np.isfinite(nu_star):
+        return {"a": (np.nan, np.nan), "eps": np.nan, "n": 0}
+    f = fits.fit_trigger_prefactor(d["nu_0"], d["t_trig"] / d["t_c"], d["eps_zx_trig"], nu_star=nu_star)
+    return {"a": (f["a"], f.err("a") if f.dof > 0 else np.nan), "eps": float(d["eps_zx_trig"].mean()), "n": len(d)}
 
 
 def model_fits(tab: pd.DataFrame, theta_r_deg: float | None = None, theta_main: float | None = None) -> dict:

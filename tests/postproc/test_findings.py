@@ -79,6 +79,10 @@ def test_eq35_prefactor_is_fitted_with_the_eq13_nu_star():
     assert C["a"]["value"] == pytest.approx(2.0, rel=1e-9)        # Eq. 13's a differs from Eq. 35's here
     assert C["a_eq35"]["value"] == pytest.approx(a, rel=1e-9)
     assert C["a_eq35"]["n"] == 4
+    # a failing 0.59 bed (below the paper's Fig. 17 range) far off Eq. 35 does not enter it
+    off = pd.DataFrame([tab.iloc[0].to_dict() | {"nu_0": 0.59, "tan_psi_plus": 2.0 * (0.59 - ns), "t_trig": 100.0}])
+    C3 = fit_constants(pd.concat([tab, off], ignore_index=True))
+    assert C3["a_eq35"]["value"] == pytest.approx(a, rel=1e-9) and C3["a_eq35"]["n"] == 4
     # no t_c (no fluid): no prefactor, with the reason
     C2 = fit_constants(tab.assign(t_c=np.nan))
     assert C2["a_eq35"]["value"] is None and "t_c" in C2["a_eq35"]["note"]
@@ -157,3 +161,69 @@ def test_verdict():
     assert findings.verdict(1.0, np.nan, 1.3) == "no uncertainty"
     assert findings.verdict(np.nan, 0.1, 1.3) == "no value of ours"
     assert findings.verdict(1.0, 0.1, None) == "no paper value"
+
+
+def test_theta_r_where_R_is_one_from_every_dense_run():
+    """theta_r_R1_deg: the angle where <R> = 1 (Eq. 42 with b = 0). <R> built from Eq. 42 with
+    s = 0.3, theta_r = 20 deg at 24, 26, 28 deg and three nu_0 gives 20 deg exactly, whatever
+    the dry stop angle passed (17 deg: theta_r_deg is that one); the likely mistakes (the dry
+    angle, or <R> = 1 read off a line of <R> in theta through the origin) do not."""
+    s, thr = 0.3, 20.0
+    rows = []
+    for th in (24.0, 26.0, 28.0):
+        R = model.R_theta(th, np.tan(np.deg2rad(thr)), s, thr, 0.0, 0.0, 0.6, 0.58)
+        rows += [{"nu_0": n, "theta_deg": th, "regime": "dense", "fails": 0.0, "tan_psi_plus": 2.0 * (n - 0.58),
+                  "R_mean": float(R), "eps_zx_trig": np.nan, "t_trig": np.nan, "t_c": np.nan} for n in (0.60, 0.61, 0.62)]
+    C = fit_constants(pd.DataFrame(rows), theta_r_deg=[17.0])
+    assert C["theta_r_R1_deg"]["value"] == pytest.approx(thr, abs=1e-6) and C["theta_r_R1_deg"]["n"] == 9
+    assert C["theta_r_deg"]["value"] == pytest.approx(17.0)
+    one = fit_constants(pd.DataFrame(rows[:3]))      # one angle: no such angle, with the reason
+    assert one["theta_r_R1_deg"]["value"] is None and "2 angles" in one["theta_r_R1_deg"]["note"]
+
+
+def test_I_top_is_Eq6_at_the_top_slice():
+    """I_top: eps_dot_zx and m as I_mid, sigma_zz (Eq. 16) at the top slice's mean height
+    z_top instead of H_s/2 (sqrt(12.5 / 2) = 2.5 times I_mid for z_top = H_s - 2 d); its creep
+    maximum I_top_max is taken over the creep window only (not the flow after t_trig)."""
+    from postproc import observables as ob, synthetic
+    meta = synthetic.base_meta(nu_0=0.62)
+    d, H = meta["d_mean"], meta["H_s"]
+    t = np.round(np.arange(0.0, 0.5001, 0.001), 10)
+    gd = np.where(t <= 0.30, 1e-2, 1.0)
+    nu = np.full(len(t), 0.62)
+    m = 2600.0 * np.pi / 6 * d ** 3
+    sig = lambda z: model.sigma_zz_hydrostatic(z, nu, H, 26.0, 2600.0, 1000.0, 9.81)
+    ts = pd.DataFrame({"t": t, "nu": nu, "eps_dot_zx": gd, "eps_dot_zz": -0.1 * gd, "z_top": H - 2 * d,
+                       "I_mid": ob.inertial_number(gd, sig(0.5 * H), m, d)})
+    top = run_summary.I_top_series(ts, meta)
+    np.testing.assert_allclose(top, ob.inertial_number(gd, sig(H - 2 * d), m, d), rtol=1e-12)
+    np.testing.assert_allclose(top / ts["I_mid"], 2.5, rtol=1e-12)
+    run = SimpleNamespace(extra={"_analysis": {"ts": ts, "info": info()}}, meta=meta, nu_0=0.62)
+    c = run_summary.creep_averages(run)
+    assert c["I_top_max"] == pytest.approx(2.5 * c["I_max"]) and c["I_max"] == pytest.approx(ts["I_mid"][t <= 0.3].max())
+
+
+def test_every_paper_finding_has_a_value_or_text_and_its_location():
+    """postproc.paper.FINDINGS: every row carries the paper's value or text and where in the
+    paper it is stated (a section, figure or equation); the report's table built with it
+    has a paper column for every row, the top-layer I as ours (mid-height beside it), and
+    the dense beds' outcome counted against the paper's 'every dense bed fails'."""
+    import re
+    from postproc.paper import FINDINGS
+    for k, p in FINDINGS.items():
+        assert p.get("value") is not None or p.get("text"), k
+        assert re.search(r"(Sec\.|Fig\.|Eq\.|Eqs\.|Secs\.|Figs\.)", p.get("source", "")), k
+    runs = [run(0.60, eps_zx_trig=1.0, eps_zx_trig_first=0.2, I_max=0.001, I_top_max=0.0025),
+            run(0.61, fails=0.0, t_trig=np.nan, eps_zx_trig_first=0.1, I_max=0.002, I_top_max=0.005),
+            run(0.59, eps_zx_trig=1.0, I_max=0.01, I_top_max=0.03)]
+    rows = {r["key"]: r for r in findings.table(runs[:2], {})}
+    assert set(FINDINGS) <= set(rows), set(FINDINGS) - set(rows)
+    assert all("not in the project's sources" not in r["paper"] and r["paper"] != "–" for r in rows.values())
+    assert rows["I_max"]["ours_value"] == pytest.approx(0.005)
+    assert "top layer 0.005" in rows["I_max"]["ours"] and "mid-height 0.002" in rows["I_max"]["ours"]
+    assert rows["outcome_dense"]["ours"].startswith("1 fail, 1 stop, 0 undecided of 2")
+    assert rows["outcome_dense"]["verdict"].startswith("differs")
+    assert rows["eps_zx_trig_first"]["ours_value"] == pytest.approx(0.15) and rows["eps_zx_trig_first"]["n"] == 2
+    assert rows["eps_zx_trig"]["ours_value"] == pytest.approx(1.0) and rows["eps_zx_trig"]["n"] == 1
+    # 0.59 is not a dense bed of the paper's (nu_0 >= 0.60): not counted in the outcome
+    assert next(r for r in findings.table(runs, {}) if r["key"] == "outcome_dense")["n"] == 2
