@@ -34,7 +34,7 @@ def smoke(tmp_path_factory):
 
 def test_smoke_outputs(smoke):
     names = sorted(os.listdir(smoke))
-    assert names == sorted(["removal_curve.parquet", "removal_curve.csv", "prepare.json", "packing_drop.parquet"]
+    assert names == sorted([".lock", "removal_curve.parquet", "removal_curve.csv", "prepare.json", "packing_drop.parquet"]
                            + [f"{bedio.bed_stem(v)}.{e}" for v in SMOKE_TARGETS for e in ("parquet", "json")])
 
 

@@ -3,7 +3,6 @@ the report's "Dry controls" section). Synthetic runs (postproc.synthetic): the g
 run of a dense bed that creeps, and two dry controls of the same bed, one at the same angle
 whose bed accelerates (avalanches) and one at another angle that stops (stands). The report
 must give each its verdict with the immersed outcome of the same bed and angle beside it."""
-import json
 import os
 import re
 import subprocess
@@ -12,7 +11,7 @@ import sys
 import numpy as np
 import yaml
 
-from wf_helpers import config_of, job_counts, make_tree, snakemake
+from wf_helpers import config_of, job_counts, make_tree, snakemake, write_beds_folder
 
 from postproc import records, synthetic
 
@@ -47,11 +46,7 @@ def test_dry_controls_in_the_report(tmp_path):
         return 2.0 * np.exp(-t / 0.02), 0 * t, 0 * t, np.inf
     _record(tmp_path, dry, "nu0.62_th26_dry_kn1e4", 26.0, accelerating, dry=True)
     _record(tmp_path, dry, "nu0.62_th24_dry_kn1e4", 24.0, stopping, dry=True)
-    beds.mkdir()
-    synthetic.make_bed(meta)[["id", "x", "y", "z", "r", "fixed"]].to_parquet(beds / "bed_nu0.62.parquet")
-    (beds / "bed_nu0.62.json").write_text(json.dumps({k: meta[k] for k in ("L_x", "L_y", "z_base", "H_s",
-                                                                         "nu_0", "d_mean")}))
-    synthetic.make_prep_history(n_steps=60).to_csv(beds / "removal_curve.csv", index=False)
+    write_beds_folder(beds, meta)
     (tmp_path / "base.yaml").write_text(yaml.safe_dump(config_of("smoke") | {"figures": ["05"]}))
     cmd = [sys.executable, "-m", "immersed.records_tree", "--records", str(grid), "--set-up", SET_UP,
            "--beds", str(beds), "--base", str(tmp_path / "base.yaml"), "--config", "records.yaml", "--dry", str(dry)]

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 import yaml
 
-from wf_helpers import config_of, job_counts, make_tree, snakemake
+from wf_helpers import config_of, job_counts, make_tree, snakemake, write_beds_folder
 
 from immersed import wfutil
 from postproc import records, synthetic
@@ -46,11 +46,7 @@ def test_scaling_records_make_the_reports_scaling_section(tmp_path):
     meta = _record(tmp_path, grid, f"nu0.62_th26_{SET_UP}", 0.0025, 1.0)
     _record(tmp_path, scal, "nu0.62_th26_eta0.00125_c6_rs0.03", 0.00125, 2.0)      # scaled
     _record(tmp_path, scal, "nu0.62_th26_eta0.000625_c6_rs0.03", 0.000625, 1.0)    # not scaled
-    beds.mkdir()
-    synthetic.make_bed(meta)[["id", "x", "y", "z", "r", "fixed"]].to_parquet(beds / "bed_nu0.62.parquet")
-    (beds / "bed_nu0.62.json").write_text(json.dumps({k: meta[k] for k in ("L_x", "L_y", "z_base", "H_s",
-                                                                         "nu_0", "d_mean")}))
-    synthetic.make_prep_history(n_steps=60).to_csv(beds / "removal_curve.csv", index=False)
+    write_beds_folder(beds, meta)
     (tmp_path / "base.yaml").write_text(yaml.safe_dump(config_of("smoke") | {"figures": ["05"]}))
     cmd = [sys.executable, "-m", "immersed.records_tree", "--records", str(grid), "--set-up", SET_UP,
            "--beds", str(beds), "--base", str(tmp_path / "base.yaml"), "--config", "records.yaml",

@@ -108,3 +108,15 @@ def write_synthetic_results(tree, config, t_end=0.7, dt=4e-3, L=4.0, H=8.0):
     for p in paths_run:
         os.utime(p, (t0 + 100, t0 + 100))
     return paths_bed, paths_run
+
+
+def write_beds_folder(beds, meta, nu_tag="0.62"):
+    """A --beds folder for immersed.records_tree from a synthetic run's meta: the bed
+    (postproc.synthetic.make_bed), its json and a removal curve."""
+    import json as _json
+    from postproc import synthetic
+    beds.mkdir()
+    synthetic.make_bed(meta)[["id", "x", "y", "z", "r", "fixed"]].to_parquet(beds / f"bed_nu{nu_tag}.parquet")
+    (beds / f"bed_nu{nu_tag}.json").write_text(_json.dumps({k: meta[k] for k in ("L_x", "L_y", "z_base", "H_s",
+                                                                                 "nu_0", "d_mean")}))
+    synthetic.make_prep_history(n_steps=60).to_csv(beds / "removal_curve.csv", index=False)

@@ -57,6 +57,20 @@ def run(bed, out, *extra, timeout=900):
     return subprocess.run(cmd, capture_output=True, text=True, errors="replace", timeout=timeout)
 
 
+def kill_at_first_checkpoint(bed, out, extra, poll_s=0.05, wait_s=30.0):
+    """Start the smoke run into `out` and SIGKILL it as soon as its first checkpoint is
+    committed (state.json is written last, atomically)."""
+    cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
+           str(out), *extra]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    for _ in range(int(wait_s / poll_s)):
+        if (out / "checkpoint" / "state.json").exists() or proc.poll() is not None:
+            break
+        time.sleep(poll_s)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+
+
 def test_raw_outputs_and_restart(bed, tmp_path):
     a = tmp_path / "a"
     # checkpoints every 1380 DEM steps (60 fluid steps): 8 of them before t_end, each on an
@@ -81,15 +95,7 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     # the same run, killed as soon as its first checkpoint is committed (state.json is written
     # last, atomically; checkpoints every wall second), then resumed
     b = tmp_path / "b"
-    cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
-           str(b), *ck]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    for _ in range(600):
-        if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
-            break
-        time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+    kill_at_first_checkpoint(bed, b, ck)
     state = json.loads((b / "checkpoint" / "state.json").read_text())
     assert (b / "checkpoint" / state["scene"]).exists() and 0 < state["t"] < 0.012, "no checkpoint before the kill"
     assert not (b / "run.json").exists()
@@ -225,10 +231,12 @@ def test_bed_metadata_checked_against_its_grains(bed, tmp_path, what):
 
 
 def fluid_abort(run, bed, out):
-    """A run that g = 3000 m/s2 drives past Mach 0.3 within a millisecond (any backend's `run`):
+    """A run that g = 3000 m/s2 drives past Mach 0.3 within a few milliseconds (any backend's `run`):
     one error line naming Mach, exit status 1, no traceback, run.json "failed" with the
     reason (never left "running"). Returns run.json."""
-    p = run(bed, out, "--set", "g=3000", "--set", "t_end=0.05")
+    # (lattice_velocity 25 m/s: the least check_coupling allows at this g, Mach 0.1 at sqrt(g d);
+    # the grains then fall several d within the millisecond, faster than that)
+    p = run(bed, out, "--set", "g=3000", "--set", "lattice_velocity=25", "--set", "t_end=0.05")
     errs = [l for l in p.stderr.splitlines() if "avalanche.py: error:" in l]
     assert p.returncode == 1 and len(errs) == 1 and "Mach" in errs[0], p.stderr[-1500:]
     assert "Traceback" not in p.stderr
@@ -376,15 +384,7 @@ def test_dry_control(bed, tmp_path):
     assert top.vx.to_numpy() == pytest.approx(gb * 0.438371 * 1e-4, rel=0.02)    # sin 26 deg
     assert top.vz.to_numpy() == pytest.approx(-gb * 0.898794 * 1e-4, rel=0.02)   # cos 26 deg
     # killed as soon as its first checkpoint is committed, then resumed
-    cmd = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
-           str(b), *ck]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    for _ in range(1200):
-        if (b / "checkpoint" / "state.json").exists() or proc.poll() is not None:
-            break
-        time.sleep(0.02)
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
+    kill_at_first_checkpoint(bed, b, ck, poll_s=0.02)
     assert (b / "checkpoint" / "state.json").exists() and not (b / "run.json").exists(), "no kill between checkpoints"
     assert json.loads((b / "checkpoint" / "state.json").read_text())["fluid"] is None
     p = run(bed, b, *ck, "--resume")
