@@ -111,7 +111,8 @@ def test_raw_outputs_and_restart(bed, tmp_path):
     # one writer per run folder: while a run holds its folder, a second writer fails at once (and
     # writes nothing); the lock of a killed writer is released by the kernel with its process
     c = tmp_path / "c"
-    cmd_c = [x if x != str(b) else str(c) for x in cmd[:-len(ck)]] + ["--set", "t_end=1.0"]
+    cmd_c = ["yade", "-n", "-x", str(SCRIPT), "--bed", str(bed), "--profile", "smoke", "--theta", "26", "--out",
+             str(c), "--set", "t_end=1.0"]
     proc = subprocess.Popen(cmd_c, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     for _ in range(1200):
         if (c / ".lock").exists() and (c / ".lock").read_text().strip() == str(proc.pid) or proc.poll() is not None:
