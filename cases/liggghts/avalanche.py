@@ -134,6 +134,14 @@ ckpt.mkdir(exist_ok=True)
 (work / "samples").mkdir(parents=True, exist_ok=True)
 state = {"step": 0, "wall": 0.0, "segments": 0, "time_fluid": 0.0, "time_coupling": 0.0, "time_output": 0.0,
          "max_mach": 0.0} | ({} if P["pre_relax"] else {"relax": dict(runsetup.NO_PRE_RELAX)})
+def dump_rows(path):
+    """(timestep, rows) of one dump file (custom or local)."""
+    with open(path) as fh:
+        head = [next(fh) for _ in range(9)]
+        a = np.loadtxt(fh, ndmin=2)
+    return int(head[1]), a
+
+
 def sample_step(path):
     m = re.search(r"\.(\d+)\.(dump|txt)$", path)
     return int(m.group(1)) if m else -1
@@ -336,6 +344,17 @@ while state["step"] < n_end:
             die(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
                 f"{ke_refuse:.3g} J (rms grain speed 1e-3 m/s) after {state['relax']['steps']} steps "
                 f"at kn = {P['kn']:.3g} N/m")
+        # nu at t = 0 (the relaxed grains of the step-0 dump) against the bed's nu_0
+        _, a0 = dump_rows(str(work / "samples" / "grains.0.dump"))
+        mob0 = a0[a0[:, 1] == 1]
+        state["relax"]["nu_start"] = bedio.slab_packing_fraction(mob0[:, 4], mob0[:, 11], meta["L_x"], meta["L_y"],
+                                                                 meta["z_base"], meta["z_base"] + meta["H_s"])
+
+        def refuse_start(msg):
+            for f in (ckpt, work):
+                shutil.rmtree(f, ignore_errors=True)
+            die(msg)
+        runsetup.check_start(state["relax"]["nu_start"], meta, refuse_start)
     state["max_mach"] = max(state["max_mach"], info["max_mach"])
     state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])
     state["wall"] += wall
@@ -355,14 +374,6 @@ wall_run = time.time() - t_run0
 t_conv0 = time.time()
 G_COLS, F_COLS, C_COLS = list(rawschema.GRAINS), list(rawschema.FLUID), list(rawschema.CONTACTS)
 Lxy = np.array([meta["L_x"], meta["L_y"]])
-
-
-def dump_rows(path):
-    """(timestep, rows) of one dump file (custom or local)."""
-    with open(path) as fh:
-        head = [next(fh) for _ in range(9)]
-        a = np.loadtxt(fh, ndmin=2)
-    return int(head[1]), a
 
 
 gr = []

@@ -49,6 +49,8 @@ def test_raw_outputs_and_restart(bed, tmp_path):  # noqa: F811
     r = json.loads((a / "run.json").read_text())
     assert r["status"] == "done" and r["backend"] == "liggghts" and r["derived"]["d_over_dx"] == pytest.approx(10)
     assert r["derived"]["substeps"] == 23 and r["derived"]["tau"] > 0.5
+    # the relaxed bed at t = 0 fills its slab as the bed's nu_0 says (runsetup.check_start)
+    assert abs(r["derived"]["pre_relaxation"]["nu_start"] - r["nu_0"]) <= 0.0025
     assert list(r)[:len(runjson.KEYS)] == list(runjson.KEYS) and "kappa" in r["derived"]   # the run contract
     g = pd.read_parquet(a / "grains.parquet")
     assert list(g.columns) == ["t", "id", "x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "r", "fixed"]
