@@ -55,6 +55,12 @@ def _convert(k, old, v, die):
     return yaml.safe_load(v)
 
 
+def require_lbm_fluid(P, die):
+    """The LIGGGHTS and OpenFOAM drivers: the dry control (fluid none) is a YADE run."""
+    if P["fluid"] != "lbm":
+        die(f"fluid = {P['fluid']}: the dry control (fluid none) runs in YADE only (cases/yade/avalanche.py)")
+
+
 def load(profile, sets, die, extra=None, ranges=None):
     """Parameters of `profile` with the KEY=VALUE overrides `sets`, checked against RANGES
     (and `ranges` for the `extra` parameters)."""

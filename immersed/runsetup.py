@@ -70,6 +70,15 @@ def check_start(nu_start, meta, die):
             f"nu_0 = {float(meta['nu_0']):.4f} (allowed: within {NU_START_TOL}; grains thrown out of the slab?)")
 
 
+def start_packing(z, r, meta, die):
+    """nu at t = 0 of the mobile grains (centres z, radii r) in the bed's slab z_base .. z_base +
+    H_s, checked against nu_0 (check_start); returns it."""
+    nu = bedio.slab_packing_fraction(np.asarray(z, float), np.asarray(r, float), meta["L_x"], meta["L_y"],
+                                     meta["z_base"], meta["z_base"] + meta["H_s"])
+    check_start(nu, meta, die)
+    return nu
+
+
 def load_bed(path, die):
     """(grains, meta) of a bed file, checked: read_bed_checked, d_mean / d_min / d_max against
     the grains (check_sizes), no pair overlapping by more than OVERLAP_MAX of the smaller
@@ -173,6 +182,15 @@ def check_memory(G, meta, P, die, bytes_per_value=8):
     if need > 0.8 * have:
         die(f"d_over_dx = {P['d_over_dx']:g}: the lattice {nx} x {ny} x {G['nz']} needs {need / 2**30:.3g} GiB for its "
             f"populations, this machine has {have / 2**30:.3g} GiB (allowed: 80 %); lower d_over_dx")
+
+
+def checked_geometry(meta, P, theta_deg, die):
+    """run_geometry of an immersed run after its lattice checks: the lattice velocity's range
+    (check_coupling) before, the lattice's memory (check_memory) after."""
+    check_coupling(meta, P, die)
+    G = run_geometry(meta, P, theta_deg)
+    check_memory(G, meta, P, die)
+    return G
 
 
 def run_geometry(meta, P, theta_deg):

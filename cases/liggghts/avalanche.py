@@ -65,8 +65,7 @@ from immersed import runparams  # noqa: E402  (CLI, profile + --set + ranges, sh
 
 args = runparams.avalanche_args(__doc__, None, die)
 P = runparams.load(args.profile, args.set, die)
-if P["fluid"] != "lbm":
-    die(f"fluid = {P['fluid']}: the dry control (fluid none) runs in YADE only (cases/yade/avalanche.py)")
+runparams.require_lbm_fluid(P, die)
 if not BIN.exists():
     die(f"no LIGGGHTS driver at {BIN} (build it: make build-inside)")
 
@@ -79,9 +78,7 @@ from immersed import runsetup  # noqa: E402  (bed checks shared with the YADE ca
 bed, meta = runsetup.load_bed(args.bed, die)
 runsetup.check_time_step(bed, P, die)
 
-runsetup.check_coupling(meta, P, die)
-G = runsetup.run_geometry(meta, P, args.theta)
-runsetup.check_memory(G, meta, P, die)
+G = runsetup.checked_geometry(meta, P, args.theta, die)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 dt = P["dt_dem"]
@@ -169,9 +166,7 @@ if resume:
     if state["step"] > n_end:
         die(f"--resume: t_end = {P['t_end']:g} s is before the checkpoint's t = {state['step'] * dt:.6g} s "
             f"(continue to a later t_end; the finished part is in {ckpt})")
-
-
-if resume:   # samples written after the committed checkpoint belong to the lost segment
+    # samples written after the committed checkpoint belong to the lost segment
     N = state["step"]
     for f in glob.glob(str(work / "samples" / "*.dump")):
         if sample_step(f) > N:
@@ -338,23 +333,19 @@ while state["step"] < n_end:
     if rel:
         state["relax"] = {"steps": int(float(rel[-1][0])), "kinetic_energy_J": float(rel[-1][1])}
         ke, ke_refuse = state["relax"]["kinetic_energy_J"], relax_ke_refuse()
-        if not ke < ke_refuse:   # the loop ran out (200000 steps) with the grains still moving
+
+        def refuse_start(msg):   # this first segment's files go: a refused bed leaves no run
             for f in (ckpt, work):
-                shutil.rmtree(f, ignore_errors=True)   # this first segment's files: a refused bed leaves no run
-            die(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
+                shutil.rmtree(f, ignore_errors=True)
+            die(msg)
+        if not ke < ke_refuse:   # the loop ran out (200000 steps) with the grains still moving
+            refuse_start(f"pre-relaxation did not reach rest: kinetic energy {ke:.3g} J >= "
                 f"{ke_refuse:.3g} J (rms grain speed 1e-3 m/s) after {state['relax']['steps']} steps "
                 f"at kn = {P['kn']:.3g} N/m")
         # nu at t = 0 (the relaxed grains of the step-0 dump) against the bed's nu_0
         _, a0 = dump_rows(str(work / "samples" / "grains.0.dump"))
         mob0 = a0[a0[:, 1] == 1]
-        state["relax"]["nu_start"] = bedio.slab_packing_fraction(mob0[:, 4], mob0[:, 11], meta["L_x"], meta["L_y"],
-                                                                 meta["z_base"], meta["z_base"] + meta["H_s"])
-
-        def refuse_start(msg):
-            for f in (ckpt, work):
-                shutil.rmtree(f, ignore_errors=True)
-            die(msg)
-        runsetup.check_start(state["relax"]["nu_start"], meta, refuse_start)
+        state["relax"]["nu_start"] = runsetup.start_packing(mob0[:, 4], mob0[:, 11], meta, refuse_start)
     state["max_mach"] = max(state["max_mach"], info["max_mach"])
     state.update(substeps=info["substeps"], tau=info["tau"], dt_LBM=info["dt_LBM"])
     state["wall"] += wall

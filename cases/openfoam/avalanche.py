@@ -67,8 +67,7 @@ def load_profile(name, sets):
         die(f"--profile = '{name}' is not one of {known}")
     own = yaml.safe_load(fp.read_text())
     P = runparams.load(name, sets, die, extra=own, ranges=OF_RANGES)
-    if P["fluid"] != "lbm":
-        die(f"fluid = {P['fluid']}: the dry control (fluid none) runs in YADE only (cases/yade/avalanche.py)")
+    runparams.require_lbm_fluid(P, die)
     P = {k: P[k] for k in (*SHARED, *own)}
     for k in INTEGER:
         if float(P[k]) != int(P[k]):

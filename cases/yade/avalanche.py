@@ -70,9 +70,7 @@ from immersed import runsetup, yadescene
 bed, meta = runsetup.load_bed(args.bed, die)
 runsetup.check_time_step(bed, P, die)
 
-runsetup.check_coupling(meta, P, die)
-G = runsetup.run_geometry(meta, P, args.theta)
-runsetup.check_memory(G, meta, P, die)
+G = runsetup.checked_geometry(meta, P, args.theta, die)
 d_mean, dx, nz, z_top, th, gvec, nu0 = (G[k] for k in ("d_mean", "dx", "nz", "z_top", "theta_rad", "gvec", "nu0"))
 sigma_zz, kappa = G["sigma_zz"], G["kappa"]
 
@@ -95,6 +93,9 @@ if args.resume and not resume:
     print(f"avalanche.py: no checkpoint in {ckpt}, starting from the bed", file=sys.stderr)
 
 DRY = P["fluid"] == "none"    # dry control: no fluid engine, grains under their buoyant weight
+# Newton's gravity over the run's g: the fluid engine adds -rho_f V g itself; without it the
+# grains carry their buoyant weight through Newton
+NEWTON_G_SCALE = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0
 ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop",
            *([] if DRY else ["LBMFluidEngine"]), "NewtonIntegrator"]
 FUNCTORS = (["Bo1_Sphere_Aabb"], ["Ig2_Sphere_Sphere_ScGeom"], ["Ip2_ViscElMat_ViscElMat_ViscElPhys"],
@@ -122,11 +123,10 @@ def load_checked(scene_file, fluid_file, refuse):
     # the scene must be the run its identity names (identity.json is checksummed in the
     # manifest; this catches a state whose manifest was rewritten with it)
     g = O.engines[-1].gravity
-    scale = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0
     th_scene = math.degrees(math.atan2(g[0], -g[2]))
-    if abs(th_scene - args.theta) > 1e-6 or abs(g.norm() - scale * P["g"]) > 1e-9 * P["g"]:
+    if abs(th_scene - args.theta) > 1e-6 or abs(g.norm() - NEWTON_G_SCALE * P["g"]) > 1e-9 * P["g"]:
         refuse(f"{scene_file.name} is tilted {th_scene:.6g} deg under |g| {g.norm():.6g} m/s2, the run "
-               f"{args.theta:g} deg under {scale * P['g']:.6g}")
+               f"{args.theta:g} deg under {NEWTON_G_SCALE * P['g']:.6g}")
     if abs(O.materials[0].kn - 2 * P["kn"]) > 1e-9 * P["kn"]:
         refuse(f"{scene_file.name} has contact stiffness kn {O.materials[0].kn / 2:.6g} N/m, the run {P['kn']:.6g}")
     if DRY:
@@ -158,6 +158,7 @@ def check_state(s):
                          f"{sorted(want - set(man))[:3]} of the {n} parts, scene and fluid file the state names")
 
 
+fluid = yadescene.NoFluid() if DRY else None   # the LBMFluidEngine: built below, or loaded with the scene
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
     state = runident.read_state(ckpt, "avalanche.py", check=check_state)
@@ -166,8 +167,6 @@ if resume:
             f"(continue to a later t_end; the finished part is in {ckpt})")
     scene_file, n_parts = ckpt / state["scene"], int(state["parts"])
     fluid_file = None if DRY else ckpt / state["fluid"]
-    if DRY:
-        fluid = yadescene.NoFluid()
     load_checked(scene_file, fluid_file, lambda what: runident.unreadable_checkpoint("avalanche.py", ckpt, what))
     for part in (ckpt / "parts").glob("*.parquet"):      # parts written after the checkpoint
         if int(part.name.split(".")[1]) >= n_parts:
@@ -181,25 +180,20 @@ else:
         relax_state = {"steps": relax_steps, "unbalanced": relax_ub, "kn_stages": relax_kn}
     else:
         relax_state = dict(runsetup.NO_PRE_RELAX)
-    mob0 = [b for b in O.bodies if b.dynamic]
-    relax_state["nu_start"] = bedio.slab_packing_fraction(
-        np.array([b.state.pos[2] for b in mob0]), np.array([b.shape.radius for b in mob0]), meta["L_x"], meta["L_y"],
-        meta["z_base"], meta["z_base"] + meta["H_s"])
-    runsetup.check_start(relax_state["nu_start"], meta, die)   # before anything is written
-    if DRY:
-        fluid = yadescene.NoFluid()
-    else:
+    mob0 = [b for b in O.bodies if b.dynamic]                # nu at t = 0 checked before anything is written
+    relax_state["nu_start"] = runsetup.start_packing([b.state.pos[2] for b in mob0], [b.shape.radius for b in mob0],
+                                                     meta, die)
+    if not DRY:
         fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                                rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
                                interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"],
                                top="pressure", buoyancy=True)
-    buoyant = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0   # the fluid engine adds -rho_f V g itself
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),
         *yadescene.contact_engines(),
         *([] if DRY else [fluid]),
-        NewtonIntegrator(damping=0.0, gravity=tuple(buoyant * c for c in gvec), label="newton"),
+        NewtonIntegrator(damping=0.0, gravity=tuple(NEWTON_G_SCALE * c for c in gvec), label="newton"),
     ]
     O.dt = P["dt_dem"]
     state = {"parts": 0, "wall": 0.0, "relax": relax_state}
