@@ -25,7 +25,8 @@ RANGES = {
     "kt_over_kn": (0, 10, True), "gamma_t": (0, math.inf, True), "dt_dem": (0, 1, False), "t_end": (0, 1e3, False),
     "sample_grains": (0, 1e3, False), "sample_fluid": (0, 1e3, False),
     "sample_contacts": (0, 1e3, False), "checkpoint_every": (0, 1e3, False),
-    "progress_wall_s": (0, 1e9, False), "threads": (1, 1024, True), "radius_shift_dx": (-0.5, 0.5, True)}
+    "progress_wall_s": (0, 1e9, False), "threads": (1, 1024, True), "radius_shift_dx": (-0.5, 0.5, True),
+    "dry_drag": (0, 1e3, True)}
 
 
 def known_profiles():
@@ -83,6 +84,9 @@ def load(profile, sets, die, extra=None, ranges=None):
             die(f"{k} = {v} must be in {'[' if incl else '('}{lo}, {hi}]")
     if P.get("fluid", "lbm") not in ("lbm", "none"):
         die(f"fluid = {P['fluid']} must be lbm (the LBM fluid) or none (a dry control)")
+    if P.get("dry_drag", 0.0) > 0 and P.get("fluid", "lbm") != "none":
+        die(f"dry_drag = {P['dry_drag']:g} needs fluid = none (the grain-level drag of a dry control); "
+            f"with fluid = {P.get('fluid', 'lbm')} it must be 0")
     if P["collision"] not in ("TRT", "BGK"):
         die(f"collision = {P['collision']} must be TRT or BGK")
     return P

@@ -113,6 +113,25 @@ def relax(g_mag, P, die, kn_from=None, tol=0.01, damping=0.4, stage_time=0.2, ch
     return steps, ub, stages
 
 
+def bed_drag_viscosity(nu0, eta, factor=1.0):
+    """The viscosity [Pa s] that YADE's LinearDragEngine (F = -6 pi nu r v per sphere) needs
+    to put on each grain the mean drag a fluid of viscosity eta puts on a grain moving
+    through a bed of packing fraction nu0 while the fluid stays at rest, times `factor`.
+
+    A grain in a random packing moving at v relative to the fluid feels
+    F_d = 3 pi eta d F(nu0) U_s with U_s = (1 - nu0) v the superficial velocity of that
+    relative motion and F(nu0) the normalised drag of van der Hoef, Beetstra & Kuipers
+    (2005; immersed.permeability.F_van_der_hoef, which the project's lattice reproduces
+    within 2.5-9 %: records/paper/checks/permeability); so nu = eta (1 - nu0) F(nu0).
+    At nu0 = 0.60 that is 15.1 eta: the drag response time rho_s d^2 / (18 nu) of a grain
+    is ~1.8 ms at eta = 0.0025 Pa s. Applied to the grains' absolute velocity it is the most
+    damping the fluid can give (the pore fluid is taken at rest, whereas in the bed it is
+    dragged along with the grains): a bed that avalanches under it is not stopped by the
+    fluid's damping alone."""
+    from immersed.permeability import F_van_der_hoef
+    return factor * eta * (1.0 - nu0) * F_van_der_hoef(nu0)
+
+
 class NoFluid:
     """The fluid of a dry control run (run-profile key ``fluid: none``, cases/yade/avalanche.py):
     no lattice and no hydrodynamic force, so the grains feel only their contacts and their
@@ -134,4 +153,4 @@ class NoFluid:
         pass
 
     def startupLog(self):
-        return "fluid: none (dry control: buoyant weight, no drag, no pore pressure)"
+        return "fluid: none (dry control: buoyant weight, no pore pressure)"

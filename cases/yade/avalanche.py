@@ -38,7 +38,10 @@ velocities are zeroed and the clock reset; a bed that does not come to rest stop
 grains under their buoyant weight (gravity scaled by (rho_s - rho_f) / rho_s), the same
 relaxation, tilt, contact law, sampling, checkpoints and outputs (fluid_profiles.parquet
 empty), so postproc analyses it like an immersed run; run.json's derived block has no
-lattice numbers.
+lattice numbers. With --set dry_drag=F as well, every mobile grain also feels a linear drag
+F x the mean drag the fluid puts on a grain of the bed at nu_0, the fluid taken at rest
+(YADE's LinearDragEngine, viscosity yadescene.bed_drag_viscosity, recorded as
+derived.dry_drag_nu): does damping alone stop the bed?
 With --set pre_relax=false the bed starts
 as given (it must already be at rest under this law: e.g. another run's t = 0 grains,
 cases/yade/bed_from_run.py --t 0 --keep-geometry).
@@ -96,8 +99,11 @@ DRY = P["fluid"] == "none"    # dry control: no fluid engine, grains under their
 # Newton's gravity over the run's g: the fluid engine adds -rho_f V g itself; without it the
 # grains carry their buoyant weight through Newton
 NEWTON_G_SCALE = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0
+# dry control with a grain-level drag (dry_drag > 0): YADE's LinearDragEngine on every mobile
+# grain, F = -6 pi nu r v with nu the bed's mean drag at nu_0 (yadescene.bed_drag_viscosity)
+DRAG_NU = yadescene.bed_drag_viscosity(nu0, P["eta"], P["dry_drag"]) if DRY and P["dry_drag"] > 0 else 0.0
 ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop",
-           *([] if DRY else ["LBMFluidEngine"]), "NewtonIntegrator"]
+           *([] if DRY else ["LBMFluidEngine"]), *(["LinearDragEngine"] if DRAG_NU else []), "NewtonIntegrator"]
 FUNCTORS = (["Bo1_Sphere_Aabb"], ["Ig2_Sphere_Sphere_ScGeom"], ["Ip2_ViscElMat_ViscElMat_ViscElPhys"],
             ["Law2_ScGeom_ViscElPhys_Basic"])
 
@@ -129,6 +135,8 @@ def load_checked(scene_file, fluid_file, refuse):
                f"{args.theta:g} deg under {NEWTON_G_SCALE * P['g']:.6g}")
     if abs(O.materials[0].kn - 2 * P["kn"]) > 1e-9 * P["kn"]:
         refuse(f"{scene_file.name} has contact stiffness kn {O.materials[0].kn / 2:.6g} N/m, the run {P['kn']:.6g}")
+    if DRAG_NU and abs(O.engines[4].nu - DRAG_NU) > 1e-12 * DRAG_NU:
+        refuse(f"{scene_file.name} drags the grains with nu {O.engines[4].nu:.6g} Pa s, the run {DRAG_NU:.6g}")
     if DRY:
         return
     fluid = O.engines[4]
@@ -193,6 +201,7 @@ else:
         ForceResetter(),
         *yadescene.contact_engines(),
         *([] if DRY else [fluid]),
+        *([LinearDragEngine(ids=[b.id for b in O.bodies if b.dynamic], nu=DRAG_NU, label="drag")] if DRAG_NU else []),
         NewtonIntegrator(damping=0.0, gravity=tuple(NEWTON_G_SCALE * c for c in gvec), label="newton"),
     ]
     O.dt = P["dt_dem"]
@@ -362,6 +371,7 @@ def run_inputs(status):
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx,
                     "d_over_dx_grains": 2 * float(bed.r[~bed.fixed].mean()) / dx, "z_top_fluid": z_top,
                     "kappa": kappa, "sigma_zz_base": sigma_zz, "max_mach_seen": fluid.maxMach,
+                    **({"dry_drag_nu": DRAG_NU} if DRAG_NU else {}),
                     "pre_relaxation": {"note": "dry, untilted, buoyant weight, run contact law (immersed/"
                                        "yadescene.py relax); then all velocities zeroed and t = 0", **state["relax"]}},
         versions={"git_commit": commit, "yade": yade_config.version, "engine": fluid.version})

@@ -7,6 +7,7 @@ import subprocess
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -391,6 +392,49 @@ def test_dry_control(bed, tmp_path):
     p = run(bed, b, *ck, "--resume")
     assert p.returncode == 0, p.stderr[-2000:]
     assert raw_differences(a, b, ()) == {}
+
+
+def test_dry_control_with_grain_drag(bed, tmp_path):
+    """--set dry_drag=F: each free grain of the gapped bed (started as given) accelerates
+    from rest under its buoyant weight against a linear drag b = 6 pi nu r, so its velocity
+    is g_b tau (1 - exp(-t / tau)) along each axis with tau = m / b = 2 rho_s r^2 / (9 nu):
+    at t = 3 tau the drag has taken 36 % off the undamped speed g_b t, and a sign error, a
+    drag on the wrong body set or a 3 pi for 6 pi shows well outside the 2 % tolerance
+    (leapfrog error ~dt / tau = 3 %/2 per step, ~0.2 % at 3 tau). nu is recorded, and is
+    F x the bed's mean drag at nu_0."""
+    from immersed.yadescene import bed_drag_viscosity
+    out = tmp_path / "drag"
+    p = run(bed, out, "--set", "fluid=none", "--set", "dry_drag=10", "--set", "t_end=1e-4",
+            "--set", "sample_grains=1e-5", "--set", "pre_relax=false")
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    r = json.loads((out / "run.json").read_text())
+    P, nu0 = r["parameters"], r["nu_0"]
+    nu = r["derived"]["dry_drag_nu"]
+    assert nu == pytest.approx(bed_drag_viscosity(nu0, P["eta"], 10.0), rel=1e-12)
+    gb = P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"]
+    g = pd.read_parquet(out / "grains.parquet")
+    top = g[(~g.fixed) & (g.t.round(8) == 1e-4)]
+    tau = 2 * P["rho_s"] * top.r.to_numpy() ** 2 / (9 * nu)
+    assert 2.5 < 1e-4 / tau.mean() < 4, tau.mean()          # the test's regime: t ~ 3 tau
+    v = gb * tau * (1 - np.exp(-1e-4 / tau))
+    assert top.vx.to_numpy() == pytest.approx(v * 0.438371, rel=0.02)    # sin 26 deg
+    assert top.vz.to_numpy() == pytest.approx(-v * 0.898794, rel=0.02)   # cos 26 deg
+
+
+def test_bed_drag_viscosity_hand_value():
+    """nu = eta (1 - nu0) F(nu0), van der Hoef's F at nu0 = 0.60: 10 x 0.6 / 0.16 + 0.16 x
+    (1 + 1.5 sqrt 0.6) = 37.846, x 0.4 = 15.138 eta (without the (1 - nu0) of the superficial
+    velocity it would be 37.8 eta)."""
+    from immersed.yadescene import bed_drag_viscosity
+    assert bed_drag_viscosity(0.60, 1.0) == pytest.approx(15.138, abs=5e-4)
+    assert bed_drag_viscosity(0.60, 0.0025, 2.0) == pytest.approx(2 * 0.0025 * 15.138, rel=5e-5)
+
+
+def test_dry_drag_needs_the_dry_control(bed, tmp_path):
+    p = run(bed, tmp_path / "x", "--set", "dry_drag=1")
+    errs = [l for l in p.stderr.splitlines() if "error" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "dry_drag" in errs[0] and "fluid = none" in errs[0], p.stderr
+    assert not (tmp_path / "x" / "run.json").exists()
 
 
 def test_dry_control_is_yade_only(bed, tmp_path):

@@ -4,6 +4,8 @@ lattice_velocity: 3.0    # c = dx / dt_LBM [m/s] -> dt_LBM = 2.3e-5 s
 H_f_extra_d: 10.0        # fluid top = bed surface + 10 d (docs/physics.md section 1 default), rounded up to whole dx
 collision: TRT           # TRT, magic 3/16 (the project's default; the paper used BGK)
 fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: no fluid, buoyant weight)
+dry_drag: 0.0            # dry control only (fluid: none): a drag on every grain, x the mean drag of the bed at nu_0
+                         # (immersed.yadescene.bed_drag_viscosity; 0: none)
 interpolated: true       # linear interpolated bounce-back (BFL) on sphere links: measured, with
                          # half-way bounce-back a fluid node trapped between two grains in near
                          # contact reached 0.35 m/s (Mach 0.3) in a smoke dense bed at t = 15 ms
