@@ -14,7 +14,7 @@ MIN_HOLD_S (a transient slip of the tilt decays within ~0.1 s; shorter records a
     python -m postproc.dry DRY_RECORD [DRY_RECORD ...] [--immersed RECORDS_DIR --set-up TAG] --out BASE
 
 writes BASE.csv and BASE.json (one row per control: nu_0, theta, contact law, verdict,
-the quarter speeds, peak and final v_x^cm, eps_zx and nu at the end, cost) and, with
+the grain-level drag factor (0: none), the quarter speeds, peak and final v_x^cm, eps_zx and nu at the end, cost) and, with
 --immersed, the immersed outcome of the same bed and angle beside it (its record
 nu<nu0>_th<theta>_<set-up>: summary.json's outcome, peak and final v_x^cm, final p_f(0)).
 """
@@ -63,7 +63,10 @@ def law_of(run: dict) -> str:
     control with rho_f ~ 0 carries its full weight, like the dry tilting test)."""
     P = run["parameters"]
     w = 1.0 - P.get("rho_f", 1000.0) / P.get("rho_s", 2600.0)
-    return f"kn {P['kn']:.3g} N/m, gamma_n {P['gamma_n']:.3g}, mu_s {P['mu_s']:g}, weight {w:.3g} g"
+    law = f"kn {P['kn']:.3g} N/m, gamma_n {P['gamma_n']:.3g}, mu_s {P['mu_s']:g}, weight {w:.3g} g"
+    if P.get("dry_drag", 0.0) > 0:   # a grain-level drag (cases/yade/avalanche.py --set dry_drag=F)
+        law += f", drag {P['dry_drag']:g} x the bed's ({run['derived']['dry_drag_nu']:.3g} Pa s)"
+    return law
 
 
 def summarise(folder: str) -> dict:
@@ -77,7 +80,7 @@ def summarise(folder: str) -> dict:
     d = float(run["d_mean"])
     q = quarter_speeds(ts.t, ts.vx_cm)
     return {"record": folder, "nu_0": float(run["nu_0"]), "theta_deg": float(run["theta_deg"]), "law": law_of(run),
-            "kn": float(P["kn"]), "verdict": verdict(ts.t, ts.vx_cm, P["g"], d), "t_end": float(ts.t.iloc[-1]),
+            "kn": float(P["kn"]), "dry_drag": float(P.get("dry_drag", 0.0)), "verdict": verdict(ts.t, ts.vx_cm, P["g"], d), "t_end": float(ts.t.iloc[-1]),
             "vx_cm_quarters": q, "vx_cm_peak": float(ts.vx_cm.abs().max()), "vx_cm_end": float(ts.vx_cm.iloc[-1]),
             "eps_zx_end": float(ts.eps_zx.iloc[-1]), "nu_end": float(ts.nu.iloc[-1]),
             "v_flow": V_FLOW * math.sqrt(P["g"] * d),

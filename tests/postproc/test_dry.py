@@ -16,10 +16,11 @@ G, D = 9.81, 6.9e-4
 V_FLOW = 0.01 * math.sqrt(G * D)
 
 
-def write_record(folder, t, vx, fluid="none", nu_0=0.62, theta=26.0):
+def write_record(folder, t, vx, fluid="none", nu_0=0.62, theta=26.0, drag=0.0):
     folder.mkdir(parents=True)
     run = {"nu_0": nu_0, "theta_deg": theta, "d_mean": D, "wall_per_simulated_s": 400.0,
-           "parameters": {"fluid": fluid, "kn": 1e4, "gamma_n": 0.057, "mu_s": 0.4, "g": G},
+           "parameters": {"fluid": fluid, "kn": 1e4, "gamma_n": 0.057, "mu_s": 0.4, "g": G, "dry_drag": drag},
+           "derived": {"dry_drag_nu": 0.0378 * drag} if drag else {},
            "versions": {"git_commit": "abc"}}
     (folder / "run.json").write_text(json.dumps(run))
     pd.DataFrame({"t": t, "vx_cm": vx, "eps_zx": np.cumsum(np.abs(vx)) * 1e-3, "nu": 0.62 - 0 * t}).to_csv(
@@ -59,6 +60,19 @@ def test_table_with_immersed_and_dry_angles(tmp_path):
     assert pd.isna(df.immersed_record.iloc[0]) and df.immersed_outcome.iloc[1] == "arrests"
     ang = dry.dry_angles(df)
     assert ang.stands_up_to_deg.iloc[0] == 24 and ang.avalanches_from_deg.iloc[0] == 26
+
+
+def test_a_drag_control_is_its_own_law(tmp_path):
+    """A control with a grain-level drag (dry_drag > 0) that stands is not mixed with the
+    plain control of the same bed that avalanches: its law names the drag, and the dry
+    angles are per law."""
+    a = write_record(tmp_path / "nu0.60_th24_dry_kn1e4", T, 2 * V_FLOW * (1 + T), theta=24.0)
+    b = write_record(tmp_path / "nu0.60_th24_dry_kn1e4_drag1", T, 3 * V_FLOW * np.exp(-T / 0.1), theta=24.0, drag=1.0)
+    df = dry.table([a, b])
+    assert list(df.dry_drag) == [0.0, 1.0] and list(df.verdict) == ["avalanches", "stands"]
+    assert "drag 1 x the bed's (0.0378 Pa s)" in df.law.iloc[1] and "drag" not in df.law.iloc[0]
+    ang = dry.dry_angles(df).set_index("law")
+    assert ang.loc[df.law.iloc[0], "avalanches_from_deg"] == 24 and ang.loc[df.law.iloc[1], "stands_up_to_deg"] == 24
 
 
 def test_an_immersed_run_is_not_a_dry_control(tmp_path):

@@ -219,7 +219,10 @@ if dry:
     imm = {(round(r["nu_0"], 4), float(r["theta_deg"])): r for r in runs if r["backend"] == wfutil.ref_backend(cfg)}
     L += ["## Dry controls: the immersed protocol without the fluid", "",
           "Each bed tilted at once from its relaxed state, like the immersed runs, with the fluid removed (no drag, no "
-          "pore pressure; the grains keep their buoyant weight, or carry their full weight where the law column says 1 g; `cases/yade/avalanche.py --set fluid=none`). Verdict "
+          "pore pressure; the grains keep their buoyant weight, or carry their full weight where the law column says 1 g; `cases/yade/avalanche.py --set fluid=none`). "
+          "Where the law names a drag, every grain also feels a linear drag of that multiple of the mean drag the fluid "
+          "puts on a grain of the bed, with the fluid taken at rest (`--set dry_drag=F`): the most damping the fluid can "
+          "give, without its pore pressure. Verdict "
           "(postproc/dry.py): the bed avalanches when |v_x^cm| over the last quarter of the hold exceeds 0.01 sqrt(g d) "
           "and is not smaller than over the quarter before, else it stands (the dry tilting test's criterion). "
           f"Immersed: the `{wfutil.ref_backend(cfg)}` run of the same bed and angle (outcome as in Runs).", "",
