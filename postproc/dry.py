@@ -14,7 +14,9 @@ MIN_HOLD_S (a transient slip of the tilt decays within ~0.1 s; shorter records a
     python -m postproc.dry DRY_RECORD [DRY_RECORD ...] [--immersed RECORDS_DIR --set-up TAG] --out BASE
 
 writes BASE.csv and BASE.json (one row per control: nu_0, theta, contact law, verdict,
-the grain-level drag factor (0: none), the quarter speeds, peak and final v_x^cm, eps_zx and nu at the end, cost) and, with
+the grain-level drag factor (0: none), the quarter speeds, the outcome of the analysis the
+immersed runs get (postproc.failure: fails / stops / undecided, from the record's
+summary.json), peak and final v_x^cm, eps_zx and nu at the end, cost) and, with
 --immersed, the immersed outcome of the same bed and angle beside it (its record
 nu<nu0>_th<theta>_<set-up>: summary.json's outcome, peak and final v_x^cm, final p_f(0)).
 """
@@ -79,13 +81,33 @@ def summarise(folder: str) -> dict:
     P = run["parameters"]
     d = float(run["d_mean"])
     q = quarter_speeds(ts.t, ts.vx_cm)
-    return {"record": folder, "nu_0": float(run["nu_0"]), "theta_deg": float(run["theta_deg"]), "law": law_of(run),
+    sp = os.path.join(folder, "summary.json")
+    s = json.load(open(sp)) if os.path.exists(sp) else {}
+    return {**creep_outcome(s), "record": folder, "nu_0": float(run["nu_0"]), "theta_deg": float(run["theta_deg"]), "law": law_of(run),
             "kn": float(P["kn"]), "dry_drag": float(P.get("dry_drag", 0.0)), "verdict": verdict(ts.t, ts.vx_cm, P["g"], d), "t_end": float(ts.t.iloc[-1]),
             "vx_cm_quarters": q, "vx_cm_peak": float(ts.vx_cm.abs().max()), "vx_cm_end": float(ts.vx_cm.iloc[-1]),
             "eps_zx_end": float(ts.eps_zx.iloc[-1]), "nu_end": float(ts.nu.iloc[-1]),
             "v_flow": V_FLOW * math.sqrt(P["g"] * d),
             "wall_per_simulated_s": run.get("wall_per_simulated_s"),
             "git_commit": run.get("versions", {}).get("git_commit")}
+
+
+def outcome_of(fails) -> str:
+    """The failure analysis' outcome (postproc.failure, summary.json 'fails': 1, 0 or None)."""
+    if fails is None or (isinstance(fails, float) and math.isnan(fails)):
+        return "undecided"
+    return "fails" if fails else "stops"
+
+
+def creep_outcome(summary: dict) -> dict:
+    """The control analysed as the immersed runs are (postproc.failure on its record): fails,
+    stops or undecided, with the trigger and stop times. This is the outcome to read for a
+    control with a grain-level drag, whose speeds the drag caps below the dry verdict's
+    v_flow: a bed creeping steadily under the drag is not standing."""
+    if not summary:
+        return {"creep_outcome": None}
+    return {"creep_outcome": outcome_of(summary.get("fails")), "t_trig": summary.get("t_trig"),
+            "t_stop": summary.get("t_stop")}
 
 
 def immersed_row(records: str, set_up: str, nu_0: float, theta: float) -> dict:
@@ -96,8 +118,7 @@ def immersed_row(records: str, set_up: str, nu_0: float, theta: float) -> dict:
         return {"immersed_record": None}
     s = json.load(open(os.path.join(folder, "summary.json")))
     ts = pd.read_csv(os.path.join(folder, "timeseries.csv"))
-    f = s.get("fails")
-    out = "undecided" if f is None else ("fails" if f else "arrests")
+    out = outcome_of(s.get("fails")).replace("stops", "arrests")
     return {"immersed_record": folder, "immersed_outcome": out, "immersed_t_end": float(ts.t.iloc[-1]),
             "immersed_vx_cm_peak": float(ts.vx_cm.abs().max()), "immersed_vx_cm_end": float(ts.vx_cm.iloc[-1]),
             "immersed_eps_zx_end": float(ts.eps_zx.iloc[-1]),

@@ -75,6 +75,19 @@ def test_a_drag_control_is_its_own_law(tmp_path):
     assert ang.loc[df.law.iloc[0], "avalanches_from_deg"] == 24 and ang.loc[df.law.iloc[1], "stands_up_to_deg"] == 24
 
 
+def test_analysed_as_immersed(tmp_path):
+    """The failure analysis' outcome of the record rides along (summary.json fails: 1 fails,
+    0 stops, null undecided); a record without summary.json has none."""
+    rows = []
+    for k, fails in enumerate((1.0, 0.0, None)):
+        f = write_record(tmp_path / f"nu0.6{k}_th26_dry_kn1e4", T, 0.5 * V_FLOW * np.ones_like(T), nu_0=0.60 + 0.01 * k)
+        (tmp_path / f"nu0.6{k}_th26_dry_kn1e4" / "summary.json").write_text(json.dumps({"fails": fails, "t_stop": 0.3}))
+        rows.append(f)
+    rows.append(write_record(tmp_path / "nu0.63_th26_dry_kn1e4", T, 0 * T, nu_0=0.63))
+    df = dry.table(rows)
+    assert list(df.creep_outcome.iloc[:3]) == ["fails", "stops", "undecided"] and pd.isna(df.creep_outcome.iloc[3])
+
+
 def test_an_immersed_run_is_not_a_dry_control(tmp_path):
     a = write_record(tmp_path / "x", T, 0 * T, fluid="lbm")
     with pytest.raises(ValueError, match="not a dry control"):

@@ -226,12 +226,16 @@ if dry:
           "(postproc/dry.py): the bed avalanches when |v_x^cm| over the last quarter of the hold exceeds 0.01 sqrt(g d) "
           "and is not smaller than over the quarter before, else it stands (the dry tilting test's criterion). "
           f"Immersed: the `{wfutil.ref_backend(cfg)}` run of the same bed and angle (outcome as in Runs).", "",
-          "| nu_0 | theta (deg) | contact law | dry verdict | dry v_x^cm by quarter (m/s) | dry eps_zx end | dry nu end "
+          "Analysed as the immersed runs: the outcome that postproc.failure gives the control's record (fails, stops, "
+          "undecided; the one to read for a drag control, whose speeds the drag caps below the verdict's threshold).", "",
+          "| nu_0 | theta (deg) | contact law | dry verdict | analysed as immersed | dry v_x^cm by quarter (m/s) "
+          "| dry eps_zx end | dry nu end "
           "| hold (s) | immersed outcome | immersed v_x^cm peak / end (m/s) | immersed eps_zx end | cost (wall s / s) |",
-          "| --- " * 12 + "|"]
+          "| --- " * 13 + "|"]
     for c in sorted(dry[0]["controls"], key=lambda c: (c["kn"], c["theta_deg"], c["nu_0"])):
         r = imm.get((round(c["nu_0"], 4), float(c["theta_deg"])))
         L.append(f"| {fmt(c['nu_0'])} | {fmt(c['theta_deg'])} | {c['law']} | {c['verdict']} | "
+                 f"{c.get('creep_outcome') or '–'} | "
                  + " ".join(fmt(v, 2) for v in c["vx_cm_quarters"])
                  + f" | {fmt(c['eps_zx_end'], 3)} | {fmt(c['nu_end'])} | {fmt(c['t_end'], 2)} | "
                  + (f"{fails(r)} | {fmt(r.get('vx_cm_peak'), 2)} / {fmt(r['vx_cm_end'], 2)} | "
