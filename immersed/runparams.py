@@ -57,7 +57,8 @@ def _convert(k, old, v, die):
 
 
 def require_lbm_fluid(P, die):
-    """The LIGGGHTS and OpenFOAM drivers: the dry control (fluid none) is a YADE run."""
+    """The LIGGGHTS and OpenFOAM drivers: the dry control (fluid none, and with it a flat
+    base or a grain-level drag) is a YADE run."""
     if P["fluid"] != "lbm":
         die(f"fluid = {P['fluid']}: the dry control (fluid none) runs in YADE only (cases/yade/avalanche.py)")
 
@@ -87,6 +88,11 @@ def load(profile, sets, die, extra=None, ranges=None):
     if P.get("dry_drag", 0.0) > 0 and P.get("fluid", "lbm") != "none":
         die(f"dry_drag = {P['dry_drag']:g} needs fluid = none (the grain-level drag of a dry control); "
             f"with fluid = {P.get('fluid', 'lbm')} it must be 0")
+    if P.get("base", "grains") not in ("grains", "wall"):
+        die(f"base = {P['base']} must be grains (the bed's fixed grains) or wall (a flat frictional floor)")
+    if P.get("base", "grains") == "wall" and P.get("fluid", "lbm") != "none":
+        die(f"base = wall needs fluid = none (a dry control): the fluid's no-slip floor is the bed's floor under "
+            f"its fixed grains; with fluid = {P.get('fluid', 'lbm')} the base must be grains")
     if P["collision"] not in ("TRT", "BGK"):
         die(f"collision = {P['collision']} must be TRT or BGK")
     return P

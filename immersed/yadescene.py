@@ -8,9 +8,18 @@ twice the per-contact values of the run profile.
 """
 
 
+WALL_TILES = 3    # the flat base: 3 x 3 thin fixed boxes (a periodic cell refuses bodies > L / 2)
+
+
 def build_scene(bed, meta, P, height):
     """Reset O: periodic cell L_x x L_y x height (z never wraps for contacts) holding the
-    bed's grains (fixed ones fixed) of one ViscElMat material from the profile P."""
+    bed's grains (fixed ones fixed) of one ViscElMat material from the profile P.
+
+    With the run-profile key base: wall, the bed's fixed grains (its rough base) are left
+    out and the mobile grains stand on a flat frictional floor of the same material (the
+    contact law and mu_s of the grains) whose top is at the lowest mobile grain's bottom,
+    z_wall = min(z - r): WALL_TILES x WALL_TILES thin fixed boxes appended after the
+    spheres. Returns z_wall, or None for the bed's own base."""
     import math
     from yade import O, utils
     from yade.wrapper import ViscElMat
@@ -21,17 +30,40 @@ def build_scene(bed, meta, P, height):
     mat = O.materials.append(ViscElMat(
         density=P["rho_s"], kn=2 * P["kn"], cn=2 * P["gamma_n"], ks=2 * P["kt_over_kn"] * P["kn"],
         cs=2 * P["gamma_t"], frictionAngle=math.atan(P["mu_s"]), label="grains"))
+    wall = P.get("base", "grains") == "wall"
     for row in bed.itertuples():
-        O.bodies.append(utils.sphere((row.x, row.y, row.z), row.r, material=mat, fixed=bool(row.fixed)))
+        if not (wall and row.fixed):
+            O.bodies.append(utils.sphere((row.x, row.y, row.z), row.r, material=mat, fixed=bool(row.fixed)))
+    if not wall:
+        return None
+    mob = bed[~bed.fixed]
+    z_wall = float((mob.z - mob.r).min())
+    n, t = WALL_TILES, 0.05 * meta["d_mean"]
+    Lx, Ly = meta["L_x"], meta["L_y"]
+    for a in range(n):
+        for b in range(n):
+            O.bodies.append(utils.box(((a + 0.5) * Lx / n, (b + 0.5) * Ly / n, z_wall - t),
+                                      (0.4999 * Lx / n, 0.4999 * Ly / n, t), fixed=True, material=mat))
+    return z_wall
 
 
-def contact_engines():
-    """Collider and interaction loop of the linear spring-dashpot law."""
-    from yade.wrapper import (Bo1_Sphere_Aabb, Ig2_Sphere_Sphere_ScGeom, InsertionSortCollider, InteractionLoop,
-                              Ip2_ViscElMat_ViscElMat_ViscElPhys, Law2_ScGeom_ViscElPhys_Basic)
-    return [InsertionSortCollider([Bo1_Sphere_Aabb()], label="collider"),
-            InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_ViscElMat_ViscElMat_ViscElPhys()],
-                            [Law2_ScGeom_ViscElPhys_Basic()])]
+def sphere_ids():
+    """Body ids of the scene's spheres (the grains; not the boxes of a flat base)."""
+    from yade import O
+    from yade.wrapper import Sphere
+    return [b.id for b in O.bodies if isinstance(b.shape, Sphere)]
+
+
+def contact_engines(base="grains"):
+    """Collider and interaction loop of the linear spring-dashpot law (with base wall: also
+    the sphere-box contacts of the flat base)."""
+    from yade.wrapper import (Bo1_Box_Aabb, Bo1_Sphere_Aabb, Ig2_Box_Sphere_ScGeom, Ig2_Sphere_Sphere_ScGeom,
+                              InsertionSortCollider, InteractionLoop, Ip2_ViscElMat_ViscElMat_ViscElPhys,
+                              Law2_ScGeom_ViscElPhys_Basic)
+    wall = base == "wall"
+    return [InsertionSortCollider([Bo1_Sphere_Aabb(), *([Bo1_Box_Aabb()] if wall else [])], label="collider"),
+            InteractionLoop([Ig2_Sphere_Sphere_ScGeom(), *([Ig2_Box_Sphere_ScGeom()] if wall else [])],
+                            [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()])]
 
 
 def relax_stages(kn_from, kn_to, factor=10.0):
@@ -87,7 +119,8 @@ def relax(g_mag, P, die, kn_from=None, tol=0.01, damping=0.4, stage_time=0.2, ch
 
     stages = relax_stages(kn_from, P["kn"])
     engines, dt = O.engines, O.dt
-    O.engines = [ForceResetter(), *contact_engines(), NewtonIntegrator(damping=damping, gravity=(0, 0, -g_mag))]
+    O.engines = [ForceResetter(), *contact_engines(P.get("base", "grains")),
+                 NewtonIntegrator(damping=damping, gravity=(0, 0, -g_mag))]
     O.dt = P["dt_dem"]
     max_steps = int(round(stage_time / O.dt))
     steps, ub = 0, float("inf")

@@ -66,6 +66,8 @@ def law_of(run: dict) -> str:
     P = run["parameters"]
     w = 1.0 - P.get("rho_f", 1000.0) / P.get("rho_s", 2600.0)
     law = f"kn {P['kn']:.3g} N/m, gamma_n {P['gamma_n']:.3g}, mu_s {P['mu_s']:g}, weight {w:.3g} g"
+    if P.get("base", "grains") == "wall":   # a flat frictional floor (--set base=wall)
+        law += ", flat base"
     if P.get("dry_drag", 0.0) > 0:   # a grain-level drag (cases/yade/avalanche.py --set dry_drag=F)
         law += f", drag {P['dry_drag']:g} x the bed's ({run['derived']['dry_drag_nu']:.3g} Pa s)"
     return law

@@ -104,8 +104,10 @@ NEWTON_G_SCALE = (P["rho_s"] - P["rho_f"]) / P["rho_s"] if DRY else 1.0
 DRAG_NU = yadescene.bed_drag_viscosity(nu0, P["eta"], P["dry_drag"]) if DRY and P["dry_drag"] > 0 else 0.0
 ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop",
            *([] if DRY else ["LBMFluidEngine"]), *(["LinearDragEngine"] if DRAG_NU else []), "NewtonIntegrator"]
-FUNCTORS = (["Bo1_Sphere_Aabb"], ["Ig2_Sphere_Sphere_ScGeom"], ["Ip2_ViscElMat_ViscElMat_ViscElPhys"],
-            ["Law2_ScGeom_ViscElPhys_Basic"])
+WALL = P["base"] == "wall"    # a flat frictional floor instead of the bed's fixed grains (dry control)
+FUNCTORS = (["Bo1_Sphere_Aabb", *(["Bo1_Box_Aabb"] if WALL else [])],
+            ["Ig2_Sphere_Sphere_ScGeom", *(["Ig2_Box_Sphere_ScGeom"] if WALL else [])],
+            ["Ip2_ViscElMat_ViscElMat_ViscElPhys"], ["Law2_ScGeom_ViscElPhys_Basic"])
 
 
 def load_checked(scene_file, fluid_file, refuse):
@@ -166,6 +168,12 @@ def check_state(s):
                          f"{sorted(want - set(man))[:3]} of the {n} parts, scene and fluid file the state names")
 
 
+def run_meta(relax):
+    """The bed's metadata as the run has it: with a flat base the slab z_base .. z_base + H_s
+    moved down with the grains when they settled onto the floor (relax["z_base_shift"])."""
+    return meta | {"z_base": meta["z_base"] + relax["z_base_shift"]} if "z_base_shift" in relax else meta
+
+
 fluid = yadescene.NoFluid() if DRY else None   # the LBMFluidEngine: built below, or loaded with the scene
 if resume:
     runident.open_run_folder(out, ckpt, ident, True, die)   # before anything in the folder is touched
@@ -180,7 +188,7 @@ if resume:
         if int(part.name.split(".")[1]) >= n_parts:
             part.unlink()
 else:
-    yadescene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
+    z_wall = yadescene.build_scene(bed, meta, P, z_top + 20 * d_mean)   # z: no periodic contact
     # at rest under the run's contact law and buoyant weight before t = 0 (yadescene.relax)
     if P["pre_relax"]:
         relax_steps, relax_ub, relax_kn = yadescene.relax(P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"], P, die,
@@ -189,8 +197,11 @@ else:
     else:
         relax_state = dict(runsetup.NO_PRE_RELAX)
     mob0 = [b for b in O.bodies if b.dynamic]                # nu at t = 0 checked before anything is written
+    if WALL:   # the bed settled onto the flat floor: its slab moves down with the grains' mean displacement
+        dz = float(np.mean([b.state.pos[2] for b in mob0]) - bed.z[~bed.fixed].mean())
+        relax_state.update(base="wall", z_wall=z_wall, z_base_shift=dz)
     relax_state["nu_start"] = runsetup.start_packing([b.state.pos[2] for b in mob0], [b.shape.radius for b in mob0],
-                                                     meta, die)
+                                                     run_meta(relax_state), die)
     if not DRY:
         fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                                rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
@@ -199,7 +210,7 @@ else:
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),
         ForceResetter(),
-        *yadescene.contact_engines(),
+        *yadescene.contact_engines(P["base"]),
         *([] if DRY else [fluid]),
         *([LinearDragEngine(ids=[b.id for b in O.bodies if b.dynamic], nu=DRAG_NU, label="drag")] if DRAG_NU else []),
         NewtonIntegrator(damping=0.0, gravity=tuple(NEWTON_G_SCALE * c for c in gvec), label="newton"),
@@ -213,8 +224,9 @@ except Exception as e:  # noqa: BLE001
     die(str(e).replace("LBMFluidEngine: ", "fluid: "))
 O.dt = P["dt_dem"]
 sub = fluid.substeps
-ids = np.array([b.id for b in O.bodies])
-is_fixed = np.array([not b.dynamic for b in O.bodies])
+ids = np.array(yadescene.sphere_ids())          # the grains (not a flat base's boxes)
+is_fixed = np.array([not O.bodies[int(i)].dynamic for i in ids])
+grain_set = set(int(i) for i in ids)
 
 
 def steps_of(period):
@@ -231,8 +243,9 @@ rows_g, rows_f, rows_c = [], [], []
 
 def sample_grains():
     t = O.time
-    a = np.empty((len(O.bodies), 13))
-    for k, b in enumerate(O.bodies):
+    a = np.empty((len(ids), 13))
+    for k, i in enumerate(ids):
+        b = O.bodies[int(i)]
         s = b.state
         a[k] = (t, b.id, s.pos[0], s.pos[1], s.pos[2], s.vel[0], s.vel[1], s.vel[2],
                 s.angVel[0], s.angVel[1], s.angVel[2], b.shape.radius, 0.0)
@@ -253,8 +266,8 @@ def sample_contacts():
     H = O.cell.hSize
     rows = []
     for i in O.interactions:
-        if not i.isReal:
-            continue
+        if not i.isReal or (WALL and (i.id1 not in grain_set or i.id2 not in grain_set)):
+            continue   # grain-grain contacts only (a flat base's boxes are not grains)
         n = i.geom.normal
         fnv, ft = i.phys.normalForce, i.phys.shearForce
         fn = fnv.dot(n)
@@ -366,7 +379,8 @@ def run_inputs(status):
     Written as checkpoint/run.json when the run starts (status "running", t_end the planned
     end, for monitor.py), and completed into run.json when it ends."""
     return runjson.make(
-        status, "yade", args.profile, args.bed, args.theta, nu0, meta | {"d_mean": d_mean}, P, gvec, P["t_end"],
+        status, "yade", args.profile, args.bed, args.theta, nu0, run_meta(state["relax"]) | {"d_mean": d_mean}, P,
+        gvec, P["t_end"],
         derived={"dt_DEM": O.dt, "dt_LBM": fluid.dtLBM, "substeps": sub, "tau": fluid.tau,
                     "lattice": list(fluid.latticeSize), "dx": dx, "d_over_dx": d_mean / dx,
                     "d_over_dx_grains": 2 * float(bed.r[~bed.fixed].mean()) / dx, "z_top_fluid": z_top,

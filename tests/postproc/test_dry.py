@@ -16,10 +16,11 @@ G, D = 9.81, 6.9e-4
 V_FLOW = 0.01 * math.sqrt(G * D)
 
 
-def write_record(folder, t, vx, fluid="none", nu_0=0.62, theta=26.0, drag=0.0):
+def write_record(folder, t, vx, fluid="none", nu_0=0.62, theta=26.0, drag=0.0, base="grains"):
     folder.mkdir(parents=True)
     run = {"nu_0": nu_0, "theta_deg": theta, "d_mean": D, "wall_per_simulated_s": 400.0,
-           "parameters": {"fluid": fluid, "kn": 1e4, "gamma_n": 0.057, "mu_s": 0.4, "g": G, "dry_drag": drag},
+           "parameters": {"fluid": fluid, "kn": 1e4, "gamma_n": 0.057, "mu_s": 0.4, "g": G, "dry_drag": drag,
+                          "base": base},
            "derived": {"dry_drag_nu": 0.0378 * drag} if drag else {},
            "versions": {"git_commit": "abc"}}
     (folder / "run.json").write_text(json.dumps(run))
@@ -73,6 +74,8 @@ def test_a_drag_control_is_its_own_law(tmp_path):
     assert "drag 1 x the bed's (0.0378 Pa s)" in df.law.iloc[1] and "drag" not in df.law.iloc[0]
     ang = dry.dry_angles(df).set_index("law")
     assert ang.loc[df.law.iloc[0], "avalanches_from_deg"] == 24 and ang.loc[df.law.iloc[1], "stands_up_to_deg"] == 24
+    c = write_record(tmp_path / "nu0.60_th24_dry_kn1e4_wall", T, 0 * T, theta=24.0, base="wall")
+    assert dry.summarise(c)["law"].endswith(", flat base")
 
 
 def test_analysed_as_immersed(tmp_path):

@@ -437,6 +437,40 @@ def test_dry_drag_needs_the_dry_control(bed, tmp_path):
     assert not (tmp_path / "x" / "run.json").exists()
 
 
+def test_flat_base_rolls_a_sphere(tmp_path):
+    """--set base=wall: the bed's fixed grains give way to a flat floor of the grains'
+    material at the lowest grain's bottom. One layer of 4 x 4 separated grains on it, tilted
+    26 deg from rest: each grain rolls without slipping (mu_s = 0.4 > (2/7) tan 26 deg =
+    0.14), so v_x = (5/7) g_b sin(theta) t (a solid sphere, I = 2/5 m r^2), within 3 %
+    (the contact springs' start). On the bed's rough base the same grains sit in its
+    hollows; on a frictionless floor they would slide at g_b sin(theta) t (40 % faster); a
+    floor below the grains would let them fall first."""
+    d = 6.9e-4
+    mobile = [((i + 0.5) * d, (j + 0.5) * d, d + 0.5 * d, 0.49 * d) for i in range(4) for j in range(4)]
+    layer = write_lattice_bed(tmp_path, "layer", mobile, 1.02 * d, "one layer")
+    out = tmp_path / "wall"
+    p = run(layer, out, "--set", "fluid=none", "--set", "base=wall", "--set", "pre_relax=false",
+            "--set", "t_end=0.01", "--set", "sample_grains=1e-3")
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    r = json.loads((out / "run.json").read_text())
+    P = r["parameters"]
+    assert P["base"] == "wall" and r["derived"]["pre_relaxation"]["z_wall"] == pytest.approx(d + 0.01 * d, rel=1e-9)
+    gb = P["g"] * (P["rho_s"] - P["rho_f"]) / P["rho_s"]
+    g = pd.read_parquet(out / "grains.parquet")
+    assert not g.fixed.any() and g.id.nunique() == 16          # the grains only, no base grains, no boxes
+    end = g[g.t.round(6) == 0.01]
+    assert end.vx.to_numpy() == pytest.approx(5 / 7 * gb * 0.438371 * 0.01, rel=0.03)
+    assert end.vz.abs().max() < 1e-3 * end.vx.mean()            # on the floor, not falling or bouncing
+    assert len(pd.read_parquet(out / "contacts.parquet")) == 0   # grain-grain contacts only: none here
+
+
+def test_flat_base_needs_the_dry_control(bed, tmp_path):
+    p = run(bed, tmp_path / "x", "--set", "base=wall")
+    errs = [l for l in p.stderr.splitlines() if "error" in l]
+    assert p.returncode == 2 and len(errs) == 1 and "base = wall" in errs[0] and "fluid = none" in errs[0], p.stderr
+    assert not (tmp_path / "x" / "run.json").exists()
+
+
 def test_dry_control_is_yade_only(bed, tmp_path):
     """The LIGGGHTS driver refuses fluid=none with one line (the dry control is a YADE run)."""
     p = subprocess.run(["python3", str(REPO / "cases" / "liggghts" / "avalanche.py"), "--bed", str(bed), "--profile",

@@ -24,6 +24,7 @@ collision: TRT
 fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: no fluid, buoyant weight)
 dry_drag: 0.0            # dry control only (fluid: none): a drag on every grain, x the mean drag of the bed at nu_0
                          # (immersed.yadescene.bed_drag_viscosity; 0: none)
+base: grains             # grains: the bed's fixed grains; wall: a flat floor of the grains' material (dry control only)
 interpolated: true       # BFL: see paper.yaml (half-way bounce-back: trapped-node instability)
 radius_shift_dx: 0.03    # hydrodynamic radius r + 0.03 dx (see the head of this file)
 pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed

@@ -6,6 +6,7 @@ collision: TRT           # TRT, magic 3/16 (the project's default; the paper use
 fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: no fluid, buoyant weight)
 dry_drag: 0.0            # dry control only (fluid: none): a drag on every grain, x the mean drag of the bed at nu_0
                          # (immersed.yadescene.bed_drag_viscosity; 0: none)
+base: grains             # grains: the bed's fixed grains; wall: a flat floor of the grains' material (dry control only)
 interpolated: true       # linear interpolated bounce-back (BFL) on sphere links: measured, with
                          # half-way bounce-back a fluid node trapped between two grains in near
                          # contact reached 0.35 m/s (Mach 0.3) in a smoke dense bed at t = 15 ms

@@ -14,6 +14,7 @@ collision: TRT
 fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: no fluid, buoyant weight)
 dry_drag: 0.0            # dry control only (fluid: none): a drag on every grain, x the mean drag of the bed at nu_0
                          # (immersed.yadescene.bed_drag_viscosity; 0: none)
+base: grains             # grains: the bed's fixed grains; wall: a flat floor of the grains' material (dry control only)
 interpolated: true       # BFL: see paper.yaml (half-way bounce-back: trapped-node instability)
 radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.6 % at d/dx 10 for half-way (any
                          # tau) and BFL at tau 0.518; BFL at tau 0.86 needs more (records/paper/checks/permeability)
