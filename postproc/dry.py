@@ -53,7 +53,7 @@ def quarter_speeds(t, vx_cm) -> list[float]:
 def verdict(t, vx_cm, g: float, d: float) -> str:
     """'avalanches', 'stands' or 'undecided' (module docstring)."""
     t = np.asarray(t, float)
-    if len(t) < 8 or t[-1] - t[0] < MIN_HOLD_S:
+    if len(t) < 8 or t[-1] - t[0] < MIN_HOLD_S * (1 - 1e-9):   # a run's clock sums dt: 0.4 s ends at 0.39999...
         return "undecided"
     q = quarter_speeds(t, vx_cm)
     v_flow = V_FLOW * math.sqrt(g * d)

@@ -46,6 +46,10 @@ def test_verdict(vx, want):
 def test_short_record_is_undecided():
     t = np.linspace(0, 0.2, 101)
     assert dry.verdict(t, 5 * V_FLOW * (1 + t), G, D) == "undecided"
+    # a hold of exactly MIN_HOLD_S whose clock summed dt (0.39999999999...) decides
+    t = np.linspace(0, dry.MIN_HOLD_S - 1e-12, 201)
+    assert dry.verdict(t, 5 * V_FLOW * (1 + t), G, D) == "avalanches"
+    assert dry.verdict(t[:-2], 5 * V_FLOW * (1 + t[:-2]), G, D) == "undecided"
 
 
 def test_table_with_immersed_and_dry_angles(tmp_path):
