@@ -30,6 +30,11 @@ from pathlib import Path
 from string import Template
 
 HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+# the project's own solvers (plugins/openfoam, built by `make build-inside` into build/openfoam/bin)
+SOLVER_BIN = ROOT / "build" / "openfoam" / "bin"
+SOLVERS = {"DPMFoamLayered": "layer-averaged void fraction (plugins/openfoam/DPMFoamLayered)",
+           "DPMFoam": "the packaged v1912 solver: each grain's volume in the cell of its centre"}
 
 
 
@@ -69,6 +74,9 @@ def load_profile(name, sets):
     P = runparams.load(name, sets, die, extra=own, ranges=OF_RANGES)
     runparams.require_lbm_fluid(P, die)
     P = {k: P[k] for k in (*SHARED, *own)}
+    if P.get("solver") not in SOLVERS:
+        die(f"solver = {P.get('solver')} must be one of {', '.join(SOLVERS)} "
+            f"({'; '.join(f'{k}: {v}' for k, v in SOLVERS.items())})")
     for k in INTEGER:
         if float(P[k]) != int(P[k]):
             die(f"{k} = {P[k]} must be a whole number")
@@ -237,9 +245,10 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
     n_end = int(round(P["t_end"] / dt))
     w = max(1, int(round(min(P["sample_grains"], P["sample_fluid"]) / dt)))
     dt_inject = 1e-12
-    (sysd / "controlDict.inject").write_text(fill("controlDict", STAGE="inject", dt_inject=dt_inject,
+    solver = P["solver"]
+    (sysd / "controlDict.inject").write_text(fill("controlDict", STAGE="inject", dt_inject=dt_inject, solver=solver,
                                                   endTime=dt_inject, deltaT=dt_inject, writeSteps=1))
-    (sysd / "controlDict.run").write_text(fill("controlDict", STAGE="run", dt_inject=dt_inject,
+    (sysd / "controlDict.run").write_text(fill("controlDict", STAGE="run", dt_inject=dt_inject, solver=solver,
                                                endTime=repr(n_end * dt), deltaT=repr(dt), writeSteps=w))
     for f in ("fvSchemes", "fvSolution"):
         shutil.copy(HERE / "templates" / f, sysd / f)
@@ -272,7 +281,7 @@ def write_case(case, P, grains, meta, mesh, theta, cp, dt):
         bedio_json(const / "tilt.json", {"ncell": nx * ny * nz, "p_hyd_settle": hyd(g0).tolist(),
                                          "p_hyd_run": hyd(g).tolist()})
         n_settle = int(round(P["settle_time"] / dt))
-        (sysd / "controlDict.settle").write_text(fill("controlDict", STAGE="settle", dt_inject=dt_inject,
+        (sysd / "controlDict.settle").write_text(fill("controlDict", STAGE="settle", dt_inject=dt_inject, solver=solver,
                                                       endTime=repr(n_settle * dt), deltaT=repr(dt),
                                                       writeSteps=n_settle))
     else:
@@ -369,6 +378,24 @@ def run_watched(case, resume, limit, ell, poll_s=30.0):
                 return None, (t, fastest)
 
 
+def solid_fraction_layers(solver, z, r, mesh):
+    """Solid fraction of each cell layer from the grains' heights z and radii r, as the solver
+    defines it: DPMFoamLayered splits each grain's volume between the layers by its exact
+    sphere-slab volumes (the part below z = 0 in the lowest layer, above z_top in the highest);
+    DPMFoam puts it whole in the layer of its centre."""
+    import numpy as np
+    from immersed import bedio
+    nz, dz = mesh["nz"], mesh["dz"]
+    V = mesh["L_x"] * mesh["L_y"] * dz
+    if solver == "DPMFoam":
+        k = np.clip((np.asarray(z) / dz).astype(int), 0, nz - 1)
+        return np.bincount(k, weights=4 / 3 * math.pi * np.asarray(r) ** 3, minlength=nz) / V
+    faces = np.arange(nz + 1) * dz
+    faces[0], faces[-1] = -np.inf, np.inf
+    return np.array([np.sum(bedio.volume_below(z, r, faces[k + 1]) - bedio.volume_below(z, r, faces[k]))
+                     for k in range(nz)]) / V
+
+
 def convert(case, P, grains, mesh, dt, gc, ell):
     """The case's time folders -> grains and fluid-profile frames of the raw schema."""
     import numpy as np
@@ -421,12 +448,10 @@ def convert(case, P, grains, mesh, dt, gc, ell):
             al = foamio.read_internal_field(p / "alpha.air", ncell) if (p / "alpha.air").exists() else None
             cnt = np.bincount(layer, minlength=mesh["nz"])
             mean = lambda v: np.bincount(layer, weights=v, minlength=mesh["nz"]) / cnt  # noqa: E731
-            if al is None:   # t = 0 (no alpha.air yet): DPMFoam's definition, grain volume by centre cell
+            if al is None:   # t = 0 (no alpha.air yet): the solver's definition from the grains
                 zz = G[-1].z.to_numpy() if G and G[-1].t.iloc[0] == step * dt else by_id.loc[ids, "z"].to_numpy()
-                k = np.clip((zz / mesh["dz"]).astype(int), 0, mesh["nz"] - 1)
-                vol = 4 / 3 * math.pi * by_id.loc[ids, "r"].to_numpy() ** 3
-                sf = np.minimum(np.bincount(k, weights=vol, minlength=mesh["nz"]) / (Lx * Ly * mesh["dz"]),
-                                P["alphaMax"])
+                rr = by_id.loc[ids, "r"].to_numpy()
+                sf = np.minimum(solid_fraction_layers(P["solver"], zz, rr, mesh), P["alphaMax"])
             else:
                 sf = 1 - mean(al)
             F.append(pd.DataFrame({"t": step * dt, "z": zc, "p_f": P["rho_f"] * mean(pk - p_hyd), "ux": mean(Uf[:, 0]),
@@ -456,6 +481,8 @@ def openfoam_version():
 
 # ---------------------------------------------------------------- main
 def main(argv=None):
+    import os
+    os.environ["PATH"] = f"{SOLVER_BIN}{os.pathsep}{os.environ.get('PATH', '')}"   # the project's solvers
     args = parse_args(sys.argv[1:] if argv is None else argv)
     P = load_profile(args.profile, args.set)
     if not 0 <= args.theta < 45:
@@ -463,6 +490,9 @@ def main(argv=None):
     grains0, meta, mesh = check_bed(args.bed, P)
     if shutil.which("DPMFoam") is None or shutil.which("blockMesh") is None:
         die("DPMFoam/blockMesh not on PATH: run inside the project runtime (containers/run)")
+    if shutil.which(P["solver"]) is None:
+        die(f"solver = {P['solver']}: no such program in {SOLVER_BIN} or on PATH; build it with "
+            "`make build` (containers/run make build-inside)")
     from immersed import bedio
     theta = math.radians(args.theta)
     grains = tiled(grains0, meta, P["tile"])
@@ -547,7 +577,7 @@ def main(argv=None):
                "cell_size": [mesh["dx"], mesh["dy"], mesh["dz"]], "cell_over_d": mesh["dx"] / meta["d_mean"],
                "z_top_fluid": mesh["z_top"], "kappa": kappa, "sigma_zz_base": sigma_zz,
                "contact_duration_min_pair": t_contact, "contact_model": cp}
-    versions = {"git_commit": commit, "openfoam": openfoam_version(), "solver": "DPMFoam"}
+    versions = {"git_commit": commit, "openfoam": openfoam_version(), "solver": P["solver"]}
     run = runjson.make("done", "openfoam", args.profile, args.bed, args.theta, nu0, geometry, P, gvec, n_end * dt,
                        derived, versions) | {
         "tile": tile, "bed_L_x": meta["L_x"], "bed_L_y": meta["L_y"], "settle_time": P["settle_time"],

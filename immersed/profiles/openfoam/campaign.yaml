@@ -1,11 +1,14 @@
 # OpenFOAM-only parameters of the campaign profile (those of paper.yaml). The physical parameters (rho_f, eta,
 # rho_s, g, mu_s, kn, gamma_n, kt_over_kn, gamma_t, dt_dem, t_end, sample_*, H_f_extra_d)
 # are read from immersed/profiles/run/campaign.yaml: one source for every backend.
+solver: DPMFoamLayered  # DPMFoamLayered (plugins/openfoam: void fraction averaged over the cell layers, each grain
+                        # split by its sphere-slab volumes) or DPMFoam (the packaged v1912 solver: each grain's whole
+                        # volume in the cell of its centre; blows up at paper size at the first face crossing)
 tile: 1               # the periodic bed is tiled tile x tile in x, y (1: the bed itself)
-cells_per_L: 1        # fluid cells across one bed period L (x and y): one cell across, so that a grain crossing
-                      # x = 0/L or y = 0/L stays in its cell (two cells across is 4x cheaper per step, but each
-                      # grain crossing the face between them steps the solid fraction of both cells within one
-                      # step: cases/openfoam/README.md, 'Solid fraction steps')
+cells_per_L: 2        # fluid cells across one bed period L (x and y): 3 d x 3 d cells on the 6 d paper section. With
+                      # DPMFoamLayered the void fraction is the layer's, so a grain crossing between the two cells
+                      # changes nothing; with solver DPMFoam set 1 (each crossing steps the fraction of both cells:
+                      # cases/openfoam/README.md, 'Solid fraction steps'). One cell across costs ~4x per step
 dz_d: 1.0             # fluid cell height / d_mean (z_top rounded up to whole cells)
 poisson: 0.3          # Poisson ratio: sets G* and so the (overlap-dependent) tangential stiffness
 mu_wall: 1.0          # friction of the flat floor under the base layer (> tan theta: no basal sliding)

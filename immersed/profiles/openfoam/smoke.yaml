@@ -1,6 +1,9 @@
 # OpenFOAM-only parameters of the smoke profile. The physical parameters (rho_f, eta,
 # rho_s, g, mu_s, kn, gamma_n, kt_over_kn, gamma_t, dt_dem, t_end, sample_*, H_f_extra_d)
 # are read from immersed/profiles/run/smoke.yaml: one source for every backend.
+solver: DPMFoamLayered  # DPMFoamLayered (plugins/openfoam: void fraction averaged over the cell layers, each grain
+                        # split by its sphere-slab volumes) or DPMFoam (the packaged v1912 solver: each grain's whole
+                        # volume in the cell of its centre; blows up at paper size at the first face crossing)
 tile: 1               # the periodic bed is tiled tile x tile in x, y (1: the bed itself)
 cells_per_L: 1        # fluid cells across one bed period L (x and y): unresolved cells >= 4 d
 dz_d: 1.0             # fluid cell height / d_mean (z_top rounded up to whole cells)
