@@ -52,8 +52,11 @@ define cmake_build
 	cmake --build $(1) -j $(JOBS)
 endef
 
+# the CMake plugins (LBM core, YADE, LIGGGHTS) and the OpenFOAM solver DPMFoamLayered (wmake
+# against the runtime's v1912 tree: plugins/openfoam/build.sh -> $(BUILD)/openfoam/bin)
 build-inside:
 	$(call cmake_build,$(BUILD),)
+	plugins/openfoam/build.sh $(BUILD) $(JOBS)
 
 test-inside: build-inside test-single-inside
 	python -m pytest tests
