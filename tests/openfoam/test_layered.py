@@ -22,7 +22,7 @@ import pandas as pd
 import pytest
 
 from immersed import bedio
-from of_helpers import D, avalanche, load, needs_openfoam, write_bed
+from of_helpers import D, DRIVER, avalanche, error_lines, load, needs_openfoam, write_bed
 
 R = D / 2
 L = 4 * D
@@ -67,10 +67,15 @@ def mesh_of(run):
 
 @pytest.fixture(scope="module")
 def falling(tmp_path_factory):
+    """The falling bed with DPMFoamLayered (a complete run) and with the packaged DPMFoam (its
+    CompletedProcess: it diverges, see test_stock_dpmfoam_diverges_at_the_first_crossing)."""
     needs_openfoam()
     tmp = tmp_path_factory.mktemp("oflayered")
     bed = falling_bed(tmp)
-    return {s: run_case(bed, tmp / s, s, T_FALL) for s in ("DPMFoamLayered", "DPMFoam")}
+    stock = avalanche("--bed", bed, "--profile", "smoke", "--theta", 0, "--out", tmp / "DPMFoam", "--set",
+                      "solver=DPMFoam", "--set", f"t_end={T_FALL}", "--set", "sample_grains=1e-4", "--set",
+                      "sample_fluid=1e-4", "--set", "sample_contacts=1e-4")
+    return {"DPMFoamLayered": run_case(bed, tmp / "DPMFoamLayered", "DPMFoamLayered", T_FALL), "DPMFoam": stock}
 
 
 def test_grains_cross_the_face(falling):
@@ -78,12 +83,14 @@ def test_grains_cross_the_face(falling):
     mob = g[~g.fixed]
     above = mob.groupby("t").z.apply(lambda z: int((z > FACE).sum()))
     assert above.iloc[0] == 4 and above.iloc[-1] == 0, above.to_dict()   # all four crossed within T_FALL
+    assert above.diff().min() == -1                                     # one grain per sampling interval
+    assert run["versions"]["solver"] == "DPMFoamLayered"
 
 
 def test_solid_volume_conserved(falling):
     """sum over layers of (solid fraction x layer volume) = the grains' volume at every sample
-    (t > 0: written by the solver). Tolerance: alpha.air is written with 12 significant digits,
-    i.e. an error <= 5e-12 per cell, summed over the mesh volume."""
+    (t > 0: written by the solver) while the grains cross the face. Tolerance: alpha.air is
+    written with 12 significant digits, an error <= 5e-12 per cell, summed over the mesh."""
     run, g, f = falling["DPMFoamLayered"]
     mesh = mesh_of(run)
     v_layer = mesh["L_x"] * mesh["L_y"] * mesh["dz"]
@@ -95,40 +102,57 @@ def test_solid_volume_conserved(falling):
 
 def test_layer_fraction_is_the_slab_sum(falling):
     """Each layer's written fraction is the exact sphere-slab sum of the grains at that time
-    (tolerance: the 12 digits of alpha.air), and the layer is uniform (p_f, alpha identical in
-    its cells: checked on the case's alpha.air files directly)."""
+    (tolerance: the 12 digits of alpha.air and of the positions)."""
     run, g, f = falling["DPMFoamLayered"]
     mesh = mesh_of(run)
     for t, ft in f[f.t > 0].groupby("t"):
         want = layer_fractions(g[np.isclose(g.t, t)], mesh)
         assert np.abs(ft.sort_values("z").solid_fraction.to_numpy() - want).max() < 1e-11, t
-    assert run["versions"]["solver"] == "DPMFoamLayered"
 
 
 def test_alpha_continuous_across_a_face(falling):
     """Between two samples a layer's fraction changes by at most the slab volume the grains'
-    displacements sweep, sum_i pi r_i^2 |dz_i| / V_layer; the packaged DPMFoam steps the two
-    layers at the face by exactly n V_grain / V_layer (n grains crossing), >100x that bound."""
+    displacements sweep, sum_i pi r_i^2 |dz_i| / V_layer. The cell-centre definition of the
+    packaged DPMFoam, evaluated on the same grains, steps the layers at the face by
+    V_grain / V_layer when a centre crosses, >100x that bound: the check tells them apart."""
+    from importlib import util
+    spec = util.spec_from_file_location("of_avalanche", DRIVER)
+    drv = util.module_from_spec(spec)
+    spec.loader.exec_module(drv)
+    run, g, f = falling["DPMFoamLayered"]
+    mesh = mesh_of(run)
+    v_layer = mesh["L_x"] * mesh["L_y"] * mesh["dz"]
+    times = np.sort(f[f.t > 0].t.unique())
+    sf = np.array([f[f.t == t].sort_values("z").solid_fraction.to_numpy() for t in times])
+    gs = [g[np.isclose(g.t, t)].sort_values("id") for t in times]
+    zs = np.array([x.z.to_numpy() for x in gs])
+    r = gs[0].r.to_numpy()
+    bound = (math.pi * r ** 2 * np.abs(np.diff(zs, axis=0))).sum(axis=1) / v_layer + 1e-11
+    jump = np.abs(np.diff(sf, axis=0)).max(axis=1)
+    crossed = np.diff((zs > FACE).sum(axis=1)) != 0
+    assert crossed.sum() >= 3
+    assert (jump <= bound).all(), (jump / bound).max()
+    centre = np.array([drv.solid_fraction_layers("DPMFoam", x.z.to_numpy(), r, {**mesh, "L_x": run["L_x"],
+                                                                                   "L_y": run["L_y"]}) for x in gs])
+    cjump = np.abs(np.diff(centre, axis=0)).max(axis=1)
     v_grain = 4 / 3 * math.pi * R ** 3
-    for solver, (run, g, f) in falling.items():
-        mesh = mesh_of(run)
-        v_layer = mesh["L_x"] * mesh["L_y"] * mesh["dz"]
-        times = np.sort(f[f.t > 0].t.unique())
-        sf = np.array([f[f.t == t].sort_values("z").solid_fraction.to_numpy() for t in times])
-        zs = np.array([g[np.isclose(g.t, t)].sort_values("id").z.to_numpy() for t in times])
-        r = g[g.t == 0].sort_values("id").r.to_numpy()
-        bound = (math.pi * r ** 2 * np.abs(np.diff(zs, axis=0))).sum(axis=1) / v_layer + 1e-11
-        jump = np.abs(np.diff(sf, axis=0)).max(axis=1)
-        k = int(round(FACE / mesh["dz"]))            # the layer above the face
-        crossed = np.diff((zs > FACE).sum(axis=1))   # grains moving out of the upper layer per interval
-        assert (crossed != 0).any(), solver
-        if solver == "DPMFoamLayered":
-            assert (jump <= bound).all(), (jump / bound).max()
-        else:
-            i = np.flatnonzero(crossed)
-            step = np.diff(sf[:, k], axis=0)[i]
-            assert np.allclose(step, crossed[i] * v_grain / v_layer, rtol=1e-6, atol=1e-11)
-            assert (jump[i] > 100 * bound[i]).all()
+    assert np.allclose(cjump[crossed], v_grain / v_layer, rtol=1e-9)
+    assert (cjump[crossed] > 100 * bound[crossed]).all()
+
+
+def test_stock_dpmfoam_diverges_at_the_first_crossing(falling):
+    """The same bed with the packaged DPMFoam: the step of the void fraction when the first
+    centre crosses the face (between 0.3 and 0.4 ms) blows the grains apart; the driver stops
+    the run. DPMFoamLayered runs the bed through all four crossings (the tests above)."""
+    p = falling["DPMFoam"]
+    lines = error_lines(p)
+    assert p.returncode == 2 and len(lines) == 1 and "DPMFoam diverged" in lines[0], p.stderr[-2000:]
+    t_div = float(lines[0].split(" at t = ")[1].split(" s")[0])
+    run, g, f = falling["DPMFoamLayered"]
+    below = g[~g.fixed & (g.z < FACE)]
+    t_cross = below.t.min()                          # first sample after the first crossing
+    assert t_div == pytest.approx(t_cross, abs=1e-9), (t_div, t_cross)
+    assert np.sqrt(g.vx ** 2 + g.vy ** 2 + g.vz ** 2).max() < 0.01   # layered: all grains below 1 cm/s
 
 
 def test_same_run_when_no_grain_is_near_a_face(tmp_path):
