@@ -13,8 +13,8 @@ grains at the same times):
   V_grain / V_layer at once;
 - where no grain is near a layer face (cells much larger than a grain) the two solvers
   have the same void fraction and give the same run to round-off; on a prepared smoke bed
-  with cells of 4 d x 4 d x 4 d they give the same bed response within the difference of
-  their void fractions."""
+  with cells of 4 d x 4 d x 4 d they give the same bed response within tolerances set by the
+  difference of their void fractions."""
 import math
 
 import numpy as np
@@ -172,3 +172,38 @@ def test_same_run_when_no_grain_is_near_a_face(tmp_path):
     for c in ("vx", "vy", "vz"):
         assert np.abs(va[c].to_numpy() - vb[c].to_numpy()).max() < 1e-9 * vmax + 1e-15, c
     assert np.abs(fa.p_f.to_numpy() - fb.p_f.to_numpy()).max() < 1e-9 * np.abs(fb.p_f).max() + 1e-12
+
+
+def test_agree_at_cells_much_larger_than_a_grain(smoke_bed, tmp_path):
+    """The smoke bed (prepared by cases/yade/prepare.py) tilted by 26 deg, with cells of
+    4 d x 4 d x 4 d (~120 grain volumes): the two definitions differ only by the grains that
+    straddle the layer face inside the bed, by less than 1 % in a layer's solid fraction, and
+    the two runs give the same bed response over its first millisecond. Tolerances: that
+    difference changes the Ergun drag by ~7x as much (d ln beta / d alpha ~ -(1/(1 - alpha) +
+    2/alpha) ~ -7 at alpha ~ 0.4), a few per cent, and the sliding bed's response to a change of
+    its forces is not smooth (contacts open and close; a last-bit change spreads to the scale of
+    the motion within ~7 ms, cases/openfoam/README.md): v_x^cm within 20 % of its largest
+    value, the change of nu within 25 % of its largest value. The excess pressure is not
+    compared: in the packaged solver d(alpha)/dt is zero between centre crossings and a spike
+    at each, so a dilating bed's continuity source is missing most of the time (its base
+    layer's suction at 0.25 ms was half the layered solver's, cases/openfoam/README.md)."""
+    needs_openfoam()
+    from postproc import observables
+    runs = {}
+    for s in ("DPMFoamLayered", "DPMFoam"):
+        p = avalanche("--bed", smoke_bed, "--profile", "smoke", "--theta", 26, "--out", tmp_path / s,
+                      "--set", f"solver={s}", "--set", "t_end=1e-3", "--set", "dz_d=4", "--set", "sample_grains=2.5e-4",
+                      "--set", "sample_fluid=2.5e-4", "--set", "sample_contacts=2.5e-4")
+        assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+        runs[s] = load(tmp_path / s)
+    (ra, ga, fa), (rb, gb, fb) = runs["DPMFoamLayered"], runs["DPMFoam"]
+    assert ra["derived"]["cell_size"][2] == pytest.approx(4 * ra["d_mean"])
+    sfa = fa[fa.t > 0].sort_values(["t", "z"]).solid_fraction.to_numpy()
+    sfb = fb[fb.t > 0].sort_values(["t", "z"]).solid_fraction.to_numpy()
+    assert 0 < np.abs(sfa - sfb).max() < 0.01          # the definitions differ, by little
+    ta, tb = observables.time_series(ga, ra), observables.time_series(gb, rb)
+    vmax = max(ta.vx_cm.abs().max(), tb.vx_cm.abs().max())
+    assert vmax > 1e-3                                  # the bed slides (mm/s)
+    assert np.abs(ta.vx_cm - tb.vx_cm).max() < 0.2 * vmax, (ta.vx_cm.tolist(), tb.vx_cm.tolist())
+    dnu = max((ta.nu - ta.nu.iloc[0]).abs().max(), (tb.nu - tb.nu.iloc[0]).abs().max())
+    assert np.abs(ta.nu - tb.nu).max() < 0.25 * dnu, (ta.nu.tolist(), tb.nu.tolist())
