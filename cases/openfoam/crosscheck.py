@@ -30,7 +30,8 @@ def summary(folder):
     vb = float(base[base.t == base.t.max()].vx.mean()) if len(base) else 0.0
     sig = run.meta["nu_0"] * (run.meta["rho_s"] - run.meta["rho_f"]) * run.meta["g"] * run.meta["H_s"] \
         * math.cos(math.radians(run.meta["theta_deg"]))
-    return ts, {"folder": str(folder), "backend": run.meta.get("backend"), "nu_0": run.meta["nu_0"],
+    return ts, {"folder": str(folder), "backend": run.meta.get("backend"),
+                "solver": (run.meta.get("versions") or {}).get("solver"), "nu_0": run.meta["nu_0"],
                 "theta_deg": run.meta["theta_deg"], "t_end": float(ts.t.max()),
                 "p_f0_peak": float(pf[i]), "t_peak": float(ts.t.iloc[i]), "sigma_zz0": sig,
                 "p_f0_peak_over_sigma": float(pf[i] / sig), "sign": "positive" if pf[i] > 0 else "negative",
@@ -57,8 +58,8 @@ def main(argv=None):
         for folder, style in ((lbm, "-"), (of, "--")):
             ts, s = summary(folder)
             rows.append(s)
-            lab = {"yade": "LBM (YADE)", "liggghts": "LBM (LIGGGHTS)", "openfoam": "OpenFOAM DPMFoam"}.get(
-                s["backend"], str(s["backend"]))
+            lab = {"yade": "LBM (YADE)", "liggghts": "LBM (LIGGGHTS)",
+                   "openfoam": f"OpenFOAM {s['solver'] or 'DPMFoam'}"}.get(s["backend"], str(s["backend"]))
             ax[0, j].plot(ts.t, ts.vx_cm, style, label=lab)
             ax[1, j].plot(ts.t, ts.nu, style, label=lab)
             ax[2, j].plot(ts.t, ts.p_f0, style, label=lab)

@@ -64,6 +64,7 @@ def test_particle_outside_domain_x(tmp_path):
     (("--theta", 26, "--set", "bogus=1"), "unknown parameter 'bogus'"),
     (("--theta", 26, "--set", "t_end=1e-4"), "t_end = 0.0001 s must be >="),
     (("--theta", 26, "--set", "dt_factor=4"), "dt_factor = 4.0 must be in (0, 1]"),
+    (("--theta", 26, "--set", "solver=simpleFoam"), "solver = simpleFoam must be one of DPMFoamLayered, DPMFoam"),
 ])
 def test_bad_parameters(tmp_path, bed, args, match):
     a = list(args)
