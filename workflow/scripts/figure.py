@@ -30,8 +30,8 @@ info = {"figure": fig, "caption": caption, "inputs": runs or data_inputs,
         "status": "ok", "reason": ""}
 if fig == "S2" and "openfoam" not in smk.config.get("backends", []):
     missing = ("OpenFOAM cross-check: openfoam is not among this config's backends (add it: "
-               "backends: [yade, openfoam]; ~40x the LBM smoke cost; at paper size DPMFoam v1912 blows up at "
-               "the first grain crossing a cell face, ~1-2 ms: cases/openfoam/README.md, 'Solid fraction steps')")
+               "backends: [yade, openfoam]; ~40x the LBM smoke cost; at paper size ~1.1e5-1.4e5 CPU s per "
+               "simulated s with DPMFoamLayered: cases/openfoam/README.md)")
     key = None
 elif fig in ("S1", "S2") and not wfutil.figure_runs(smk.config, fig):
     missing = ("backend comparison: no bed of the grid is run by more than one backend (list two in "
