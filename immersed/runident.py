@@ -37,7 +37,7 @@ __all__ = ["RUN_CONTROL", "CHECKPOINT_MISMATCH", "RAW_FILES", "identity", "write
 RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
 # parameters added to the run profiles after checkpoints were written: an identity without
 # one was written by a version that always did what its value here does
-ADDED_PARAMETERS = {"pre_relax": True, "fluid": "lbm"}
+ADDED_PARAMETERS = {"pre_relax": True, "fluid": "lbm", "links_per_node": False}
 CHECKPOINT_MISMATCH = 65      # EX_DATAERR: the checkpoint belongs to another run
 IDENTITY_FILE = "identity.json"
 

@@ -85,6 +85,9 @@ def load(profile, sets, die, extra=None, ranges=None):
         die(f"fluid = {P['fluid']} must be lbm (the LBM fluid) or none (a dry control)")
     if P["collision"] not in ("TRT", "BGK"):
         die(f"collision = {P['collision']} must be TRT or BGK")
+    if P.get("links_per_node") and P.get("interpolated"):
+        die("links_per_node = true needs interpolated = false (the per-node links are half-way bounce-back; "
+            "BFL runs in the separate pass)")
     return P
 
 

@@ -256,7 +256,8 @@ timestep {dt!r}
 fix integr mobile nve/sphere
 {relax_block(n0)}fix grav all gravity {P['g']!r} vector {math.sin(th)!r} 0 {-math.cos(th)!r}
 fix fl all lbm/fluid dx {dx!r} z_bottom 0 z_top {z_top!r} rho {P['rho_f']!r} eta {P['eta']!r} &
-    lattice_velocity {P['lattice_velocity']!r} collision {P['collision']} interpolated {yn} radius_shift {P['radius_shift_dx']!r} top pressure &
+    lattice_velocity {P['lattice_velocity']!r} collision {P['collision']} interpolated {yn} links_per_node {'yes' if P['links_per_node'] else 'no'} &
+    radius_shift {P['radius_shift_dx']!r} top pressure &
     buoyancy yes fixed base profiles {every_f} samples/fluid.{n0}.txt checkpoint ../checkpoint/fluid.*.lbm{resume_kw}
 compute cc all pair/gran/local pos id force
 dump dg all custom {every_g} samples/grains.*.dump id type xu yu z vx vy vz omegax omegay omegaz radius

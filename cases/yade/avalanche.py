@@ -134,6 +134,7 @@ def load_checked(scene_file, fluid_file, refuse):
     fluid = O.engines[4]
     if abs(fluid.eta - P["eta"]) > 1e-12 * P["eta"]:
         refuse(f"{scene_file.name} holds a fluid of eta {fluid.eta:.6g} Pa s, the run {P['eta']:.6g}")
+    fluid.linksPerNode = bool(P["links_per_node"])   # not saved with the scene (read when the fluid is built)
     try:
         fluid.loadFluid(str(fluid_file))
     except Exception as e:  # noqa: BLE001
@@ -186,7 +187,8 @@ else:
     if not DRY:
         fluid = LBMFluidEngine(label="fluid", dx=dx, latticeVelocity=P["lattice_velocity"], zBottom=0.0, zTop=z_top,
                                rho=P["rho_f"], eta=P["eta"], collision=P["collision"],
-                               interpolated=bool(P["interpolated"]), radiusShift=P["radius_shift_dx"],
+                               interpolated=bool(P["interpolated"]), linksPerNode=bool(P["links_per_node"]),
+                               radiusShift=P["radius_shift_dx"],
                                top="pressure", buoyancy=True)
     O.engines = [
         PyRunner(command="sampler()", iterPeriod=1, initRun=True, label="sampler_runner"),

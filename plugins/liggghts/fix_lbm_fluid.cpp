@@ -91,7 +91,7 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   }
 
   static const char *ALLOWED = "dx, rho, eta, z_bottom, z_top, substeps, lattice_velocity, top, bottom, fluid_accel, "
-                               "collision, magic, interpolated, radius_shift, average_forces, buoyancy, average_velocity, "
+                               "collision, magic, interpolated, links_per_node, radius_shift, average_forces, buoyancy, average_velocity, "
                                "mach_warn, mach_abort, fixed, profiles, checkpoint, resume";
   // the spellings of the first version (those of the YADE engine's attributes), still accepted
   static const char *const DEPRECATED[][2] = {
@@ -157,6 +157,8 @@ FixLbmFluid::FixLbmFluid(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       need(1); magic_ = numeric_arg(k, arg[iarg + 1]); check_range(k, magic_, 0, false, "(0, inf)"); iarg += 2;
     } else if (strcmp(k, "interpolated") == 0) {
       need(1); interpolated_ = yes_no(k, arg[iarg + 1]); iarg += 2;
+    } else if (strcmp(k, "links_per_node") == 0) {
+      need(1); linksPerNode_ = yes_no(k, arg[iarg + 1]); iarg += 2;
     } else if (strcmp(k, "radius_shift") == 0) {
       need(1); radiusShift_ = numeric_arg(k, arg[iarg + 1]);
       if (!(std::fabs(radiusShift_) <= 0.5)) fail("keyword 'radius_shift' must be in -0.5 .. 0.5 (lattice spacings)");
@@ -276,6 +278,7 @@ void FixLbmFluid::build_fluid()
   p.magic = magic_;
   p.interpolated_bb = interpolated_;
   p.radius_shift = radiusShift_;
+  p.links_per_node = linksPerNode_;
   p.mach_warn = machWarn_;
   p.mach_abort = machAbort_;
   p.average_forces = averageForces_;

@@ -46,6 +46,7 @@ class FixLbmFluid : public Fix {
   double fluidAccel_[3] = {0, 0, 0};
   double magic_ = 3.0 / 16.0;
   double radiusShift_ = 0.0;  // hydrodynamic radius r + radiusShift_ dx
+  bool linksPerNode_ = false;  // half-way links per node in the kernel's sweep (lbm::FluidParams::links_per_node)
   bool interpolated_ = false, buoyancy_ = true, averageVelocity_ = true, averageForces_ = true;
   double machWarn_ = 0.1, machAbort_ = 0.3;
   int fixed_groupbit_ = 0;           // atoms of this group are immobile walls

@@ -98,6 +98,7 @@ void LBMFluidEngine::buildFluid()
 	p.magic = double(magic);
 	p.interpolated_bb = interpolated;
 	p.radius_shift = double(radiusShift);
+	p.links_per_node = linksPerNode;
 	p.average_forces = averageForces;
 	p.mach_warn       = double(machWarn);
 	p.mach_abort      = double(machAbort);

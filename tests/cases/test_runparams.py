@@ -39,6 +39,16 @@ def test_good_values():
     assert P["interpolated"] is True
 
 
+def test_links_per_node_key():
+    """every run profile has links_per_node, off; on only with half-way bounce-back"""
+    for prof in runparams.known_profiles():
+        assert runparams.load(prof, [], die)["links_per_node"] is False
+    P = runparams.load("smoke", ["interpolated=false", "links_per_node=true"], die)
+    assert P["links_per_node"] is True and P["interpolated"] is False
+    with pytest.raises(Died, match="links_per_node = true needs interpolated = false"):
+        runparams.load("smoke", ["links_per_node=true"], die)   # the profiles use BFL
+
+
 def test_range_refuses_inf_in_a_profile_value(tmp_path, monkeypatch):
     """A profile file holding .inf (YAML's infinity) for a parameter whose upper bound is inf:
     refused by the range check, not accepted as 'inf <= inf'."""

@@ -41,6 +41,20 @@ def test_fix_runs_and_buoyancy_acts(run_liggghts):
     assert free < vz < 0   # falling, slower than the buoyant free fall
 
 
+def test_links_per_node_keyword_reaches_the_fluid(run_liggghts):
+    """links_per_node yes: the fluid's startup log names the per-node half-way links; with
+    interpolated yes the BFL separate pass is kept and the log says why; a value other than
+    yes/no is refused naming the keyword."""
+    p = run_liggghts(INPUT.format(fixargs=GOOD + " substeps 4 interpolated no links_per_node yes"))
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-2000:]
+    assert "half-way bounce-back per node" in p.stdout, p.stdout[-3000:]
+    p = run_liggghts(INPUT.format(fixargs=GOOD + " substeps 4 interpolated yes links_per_node yes"))
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-2000:]
+    assert "per-node links are half-way only: not used with BFL" in p.stdout, p.stdout[-3000:]
+    p = run_liggghts(INPUT.format(fixargs=GOOD + " links_per_node maybe"))
+    assert p.returncode != 0 and "links_per_node" in p.stdout + p.stderr
+
+
 def test_unknown_keyword_is_named(run_liggghts):
     p = run_liggghts(INPUT.format(fixargs=GOOD + " velocity 3"))
     out = p.stdout + p.stderr

@@ -53,3 +53,9 @@ def test_fluid_threads(run_yade):
     # checkpoint written before it then fails to load (measured: O.load of an older
     # checkpoint scene raised "basic_string::_M_replace_aux")
     assert r["saved_machWarn"] and not r["saved_threads"], r
+    # linksPerNode: not saved either (same reason), and it reaches the fluid
+    assert not r["saved_linksPerNode"], r
+    assert "half-way bounce-back per node" in r["log_lpn1"] and "per node" not in r["log_lpn0"], r["log_lpn1"]
+    Fs, Fp = np.array(r["F_lpn0"]), np.array(r["F_lpn1"])
+    assert Fs[0] > 0
+    np.testing.assert_allclose(Fp, Fs, rtol=0, atol=1e-9 * abs(Fs[0]))   # fixed spheres: round-off

@@ -15,7 +15,7 @@ def periodic_fixed_bed(n, dx, centres, radius, dt, rho, eta, accel, **engine):
         O.bodies.append(utils.sphere(tuple(ci * dx for ci in c), radius, fixed=True, material=mat))
     e = LBMFluidEngine(label="fluid", dx=dx, zBottom=0, zTop=n * dx, top="periodic",  # noqa: F405
                        bottom="periodic", rho=rho, eta=eta, substeps=1, fluidAccel=(accel, 0, 0),
-                       interpolated=True, **engine)
+                       **{"interpolated": True, **engine})
     O.engines = [ForceResetter(), e, NewtonIntegrator(damping=0, gravity=(0, 0, 0))]  # noqa: F405
     O.dt = dt
     return e

@@ -1,7 +1,9 @@
 """Run inside YADE (started without -j: one OpenMP thread): the same periodic fluid driven
 through fixed grains with LBMFluidEngine.threads = 1 and = 2, then a third engine with
-threads = 0 (YADE's count), and a bad value. Prints RESULT {json}: the total hydrodynamic
-force after the steps and the thread count each startup log names."""
+threads = 0 (YADE's count), and a bad value; then half-way links with linksPerNode off and on.
+Prints RESULT {json}: the total hydrodynamic force after the steps and the thread count each
+startup log names, whether threads / linksPerNode are saved with the scene, and the startup log
+and force of the two link placements."""
 import json
 import re
 import sys
@@ -36,6 +38,16 @@ with tempfile.TemporaryDirectory() as d:
     O.save(os.path.join(d, "s.xml"))
     xml = open(os.path.join(d, "s.xml")).read()
 res["saved_threads"], res["saved_machWarn"] = "<threads" in xml, "<machWarn" in xml
+res["saved_linksPerNode"] = "<linksPerNode" in xml
+# linksPerNode reaches the fluid: half-way links per node, the same total force as the
+# separate half-way pass to the per-node path's accuracy (fixed spheres: wall velocity 0)
+for lpn in (False, True):
+    e = yade_scenes.periodic_fixed_bed(n, dx, [(10, 10, 10), (30, 10, 21), (10, 30, 30), (30, 30, 8), (20, 20, 36)],
+                                       6.3 * dx, dt_lbm, rho_f, eta, 0.02, threads=1, interpolated=False,
+                                       linksPerNode=lpn)
+    res[f"log_lpn{int(lpn)}"] = e.startupLog()
+    O.run(steps, True)
+    res[f"F_lpn{int(lpn)}"] = list(e.totalHydroForce)
 try:
     run(-1)
     res["bad"] = ""

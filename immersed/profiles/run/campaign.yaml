@@ -24,6 +24,7 @@ collision: TRT
 fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: no fluid, buoyant weight)
 interpolated: true       # BFL: see paper.yaml (half-way bounce-back: trapped-node instability)
 radius_shift_dx: 0.03    # hydrodynamic radius r + 0.03 dx (see the head of this file)
+links_per_node: false    # see paper.yaml
 pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed
                          # as given, e.g. another backend's relaxed t = 0 state: cases/README.md)
 rho_f: 1000.0

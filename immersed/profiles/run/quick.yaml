@@ -15,6 +15,7 @@ fluid: lbm               # lbm: the LBM fluid; none: a dry control (YADE only: n
 interpolated: true       # BFL: see paper.yaml (half-way bounce-back: trapped-node instability)
 radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.6 % at d/dx 10 for half-way (any
                          # tau) and BFL at tau 0.518; BFL at tau 0.86 needs more (records/paper/checks/permeability)
+links_per_node: false    # see paper.yaml
 pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed
                          # as given, e.g. another backend's relaxed t = 0 state: cases/README.md)
 rho_f: 1000.0
