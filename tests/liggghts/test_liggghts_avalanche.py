@@ -180,6 +180,21 @@ def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):  # noqa: F811
     assert "relaxloop" in (on / "work" / "in.seg0").read_text()
 
 
+def test_links_per_node_reaches_the_fluid(bed, tmp_path):  # noqa: F811
+    """--set links_per_node=true (with half-way links): the input passes links_per_node yes and
+    the fluid's startup log names the per-node links; the profile's default passes no."""
+    short = ["--set", "t_end=0.001", "--set", "pre_relax=false"]
+    out = tmp_path / "pn"
+    p = run(bed, out, "--set", "interpolated=false", "--set", "links_per_node=true", *short)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "links_per_node yes" in (out / "work" / "in.seg0").read_text()
+    assert "half-way bounce-back per node" in (out / "work" / "log.seg0").read_text()
+    out = tmp_path / "sep"
+    p = run(bed, out, *short)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "links_per_node no" in (out / "work" / "in.seg0").read_text()
+
+
 def test_damaged_restart_refused(bed, tmp_path):  # noqa: F811
     """The LIGGGHTS restart and fluid files and the samples so far are in the checkpoint's
     manifest (immersed/runident.py): a restart file truncated or with one byte flipped is

@@ -355,6 +355,18 @@ def test_pre_relax_false_starts_the_bed_as_given(bed, tmp_path):
     check_pre_relax(run, bed, tmp_path, rtol=0)
 
 
+def test_links_per_node_reaches_the_fluid(bed, tmp_path):
+    """--set links_per_node=true (with half-way links): the fluid's startup log names the per-node
+    links; the profiles' default (false, BFL) keeps the separate pass."""
+    short = ["--set", "t_end=0.001", "--set", "pre_relax=false"]
+    p = run(bed, tmp_path / "pn", "--set", "interpolated=false", "--set", "links_per_node=true", *short)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "half-way bounce-back per node" in p.stdout, p.stdout[-3000:]
+    p = run(bed, tmp_path / "sep", *short)
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    assert "(BFL) in a separate pass" in p.stdout, p.stdout[-3000:]
+
+
 def test_dry_control(bed, tmp_path):
     """--set fluid=none: the same run without the fluid. The outputs follow the raw schema
     (fluid_profiles.parquet empty, with its columns), run.json says fluid none and has no
