@@ -38,7 +38,7 @@ RUN_CONTROL = ("t_end", "checkpoint_every", "progress_wall_s", "threads")
 # parameters added to the run profiles after checkpoints were written: an identity without
 # one was written by a version that always did what its value here does
 ADDED_PARAMETERS = {"pre_relax": True, "fluid": "lbm", "dry_drag": 0.0, "base": "grains",
-                    "solver": "DPMFoam"}
+                    "solver": "DPMFoam", "links_per_node": False}
 CHECKPOINT_MISMATCH = 65      # EX_DATAERR: the checkpoint belongs to another run
 IDENTITY_FILE = "identity.json"
 
