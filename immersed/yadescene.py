@@ -66,6 +66,14 @@ def contact_engines(base="grains"):
                             [Ip2_ViscElMat_ViscElMat_ViscElPhys()], [Law2_ScGeom_ViscElPhys_Basic()])]
 
 
+def functor_names(collider, loop):
+    """The class names of a collider's bound functors and of an interaction loop's geometry,
+    physics and law functors: a scene's contact set-up, as a checkpoint's load compares it
+    with contact_engines'."""
+    return tuple([type(f).__name__ for f in d.functors]
+                 for d in (collider.boundDispatcher, loop.geomDispatcher, loop.physDispatcher, loop.lawDispatcher))
+
+
 def relax_stages(kn_from, kn_to, factor=10.0):
     """Normal stiffnesses [N/m] of the pre-relaxation's stages: kn_from x factor, x factor^2,
     ... while below kn_to, then kn_to. One stage (kn_to) when the bed's preparation

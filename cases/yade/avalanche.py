@@ -105,9 +105,7 @@ DRAG_NU = yadescene.bed_drag_viscosity(nu0, P["eta"], P["dry_drag"]) if DRY and 
 ENGINES = ["PyRunner", "ForceResetter", "InsertionSortCollider", "InteractionLoop",
            *([] if DRY else ["LBMFluidEngine"]), *(["LinearDragEngine"] if DRAG_NU else []), "NewtonIntegrator"]
 WALL = P["base"] == "wall"    # a flat frictional floor instead of the bed's fixed grains (dry control)
-FUNCTORS = (["Bo1_Sphere_Aabb", *(["Bo1_Box_Aabb"] if WALL else [])],
-            ["Ig2_Sphere_Sphere_ScGeom", *(["Ig2_Box_Sphere_ScGeom"] if WALL else [])],
-            ["Ip2_ViscElMat_ViscElMat_ViscElPhys"], ["Law2_ScGeom_ViscElPhys_Basic"])
+FUNCTORS = yadescene.functor_names(*yadescene.contact_engines(P["base"]))   # what a checkpoint's scene must hold
 
 
 def load_checked(scene_file, fluid_file, refuse):
@@ -124,8 +122,7 @@ def load_checked(scene_file, fluid_file, refuse):
         refuse(f"{scene_file.name} holds engines {names} (PyRunner command "
                f"{getattr(O.engines[0], 'command', None)!r}), not the ones this script builds")
     col, loop = O.engines[2], O.engines[3]
-    got = ([type(f).__name__ for f in col.boundDispatcher.functors], [type(f).__name__ for f in loop.geomDispatcher.functors],
-           [type(f).__name__ for f in loop.physDispatcher.functors], [type(f).__name__ for f in loop.lawDispatcher.functors])
+    got = yadescene.functor_names(col, loop)
     if got != FUNCTORS:
         refuse(f"{scene_file.name} holds functors {got}, not the ones this script builds")
     # the scene must be the run its identity names (identity.json is checksummed in the
