@@ -14,7 +14,7 @@ interpolated: true       # linear interpolated bounce-back (BFL) on sphere links
 radius_shift_dx: 0.0     # the fluid sees radius r + shift dx; 0.03 puts k within 2.6 % at d/dx 10 for half-way (any
                          # tau) and BFL at tau 0.518; BFL at tau 0.86 needs more (records/paper/checks/permeability)
 links_per_node: false    # true: half-way links per node in the LBM kernel's sweep (needs interpolated: false;
-                         # 0.75-0.8 of the separate half-way pass's step, plugins/lbm/README.md)
+                         # faster than the separate half-way pass: docs/performance.md)
 pre_relax: true          # bring the bed to rest under this contact law before t = 0 (false: start the bed
                          # as given, e.g. another backend's relaxed t = 0 state: cases/README.md)
 rho_f: 1000.0            # [kg/m3]
